@@ -1,7 +1,7 @@
 """What one checked claim yields, and the exact comparisons and printers every kind shares."""
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import sympy
@@ -21,6 +21,7 @@ class Outcome:
     published_tex: str | None
     derived_tex: str | None
     note: str
+    extra: dict[str, Any] = field(default_factory=dict)  # further structured fields of the entry
 
 
 def show(value: Any) -> str:

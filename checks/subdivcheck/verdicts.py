@@ -104,7 +104,7 @@ def check_claim(claim: Claim, scheme: SchemeEntry, proofs: Path) -> dict:
             "kind": claim.kind, "printed": claim.printed, "verdict": outcome.verdict,
             "published": outcome.published, "derived": outcome.derived,
             "published_tex": outcome.published_tex, "derived_tex": outcome.derived_tex,
-            "certificate": certificate, "note": outcome.note}
+            "certificate": certificate, "note": outcome.note, **outcome.extra}
 
 
 _LOADED: dict[str, Transcription] = {}
