@@ -1,4 +1,5 @@
-# subdivcheck: `make verify` derives, checks and reports; `make test` runs the whole suite.
+# subdivcheck: `make verify` derives, checks and reports; `make test` runs the whole suite,
+# `make test-fast` the tests that need neither Sage nor TeX.
 # Every step is usable alone: setup, derive (Sage), check (no Sage), report (TeX), reproduce.
 
 SHELL := /bin/bash
@@ -25,7 +26,7 @@ CHECKER := $(shell find checks/subdivcheck -name '*.py' | sort)
 TRANSCRIPTIONS := $(wildcard checks/papers/*.toml)
 PROOFS = $(shell find proofs -name '*.json' 2>/dev/null | sort)
 
-.PHONY: verify setup tex derive check report reproduce test clean
+.PHONY: verify setup tex derive check report reproduce test test-fast clean FORCE
 
 verify: setup tex build/report.pdf
 
@@ -34,7 +35,7 @@ setup: $(STAMP) $(LAUNCHER)
 # The venv comes from the hash-locked requirements only (no resolution at install time).
 $(STAMP): requirements.lock
 	@test -x $(PY) || $(PYTHON) -m venv $(VENV)
-	$(PY) -m pip install --quiet --disable-pip-version-check --require-hashes --no-deps -r requirements.lock
+	@$(PY) -m pip install --quiet --disable-pip-version-check --require-hashes --no-deps -r requirements.lock
 	@touch $@
 
 # The `subdivcheck` command (analyze / check) in the venv: a launcher for subdivcheck.cli.
@@ -67,27 +68,33 @@ CHECK = $(PY) -m subdivcheck.verdicts --papers checks/papers --proofs proofs --o
 REPORT = $(PY) -m subdivcheck.report build/verdicts.json build --proofs proofs
 
 derive: $(STAMP)
-	$(DERIVE)
+	@$(DERIVE)
 	@mkdir -p build && touch build/derive.stamp
 
 check: $(STAMP)
-	$(CHECK)
+	@$(CHECK)
 
 report: $(STAMP) tex
-	$(REPORT)
+	@$(REPORT)
 
 build/derive.stamp: $(STAMP) $(PROVER) $(TRANSCRIPTIONS)
-	$(DERIVE)
+	@$(DERIVE)
 	@mkdir -p build && touch $@
 
-build/verdicts.json: build/derive.stamp $(CHECKER) $(TRANSCRIPTIONS) $(PROOFS)
-	$(CHECK)
+# A verdicts file without the full run's marker (a `--only` run told to write there) is never
+# taken for the result: it is checked again.
+VERDICTS_COMPLETE := $(shell grep -qsx ' "complete": true,' build/verdicts.json && echo yes)
+
+build/verdicts.json: build/derive.stamp $(CHECKER) $(TRANSCRIPTIONS) $(PROOFS) $(if $(VERDICTS_COMPLETE),,FORCE)
+	@$(CHECK)
+
+FORCE:
 
 REPORT_SOURCES := $(wildcard checks/subdivcheck/report*.py) checks/subdivcheck/figures.py \
   $(shell find paper -type f | sort)
 
 build/report.pdf: build/verdicts.json $(REPORT_SOURCES) $(PROOFS)
-	$(REPORT)
+	@$(REPORT)
 
 # Re-derive into a temporary folder; fail if one byte differs from the committed proofs/
 # (on success proofs/ is the derivation of the current sources, so `verify` need not derive again).
@@ -98,9 +105,13 @@ reproduce: $(STAMP)
 	mkdir -p build && touch build/derive.stamp  # proofs/ are now known to be the current derivation
 
 test: setup tex
-	$(MAKE) --no-print-directory reproduce
-	$(MAKE) --no-print-directory verify
-	$(PY) -m pytest -q checks/tests
+	@$(MAKE) --no-print-directory reproduce
+	@$(MAKE) --no-print-directory verify
+	@$(PY) -m pytest -q checks/tests
+
+# The checker and the report's pure functions: no Sage, no TeX (markers in pytest.ini).
+test-fast: $(STAMP)
+	@$(PY) -m pytest -q -m 'not sage and not tex' checks/tests
 
 clean:
-	rm -rf build .sage
+	@rm -rf build .sage

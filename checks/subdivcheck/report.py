@@ -55,6 +55,8 @@ def load(path: Path) -> dict[str, Any]:
 
     need(isinstance(data, dict), "top level", "not a JSON object")
     need(data.get("format") == FORMAT, "format", f"expected {FORMAT!r}, got {data.get('format')!r}")
+    need(data.get("complete", True) is True, "complete",
+         "a partial verdicts file (written by `--only`): run `make check` for the full one")
     for key in ("papers", "claims"):
         need(isinstance(data.get(key), list), key, "missing or not a list")
     for i, p in enumerate(data["papers"]):
@@ -326,6 +328,7 @@ def main() -> int:
     except ReportError as e:
         print(f"report: {e}", file=sys.stderr)
         return 1
+    print(f"report: {len(data['claims'])} claims -> {args.out / 'report.pdf'}")
     return 0
 
 

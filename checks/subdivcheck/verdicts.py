@@ -14,7 +14,7 @@ import platform
 import sys
 import tempfile
 from collections import Counter
-from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
 from typing import Callable
 
@@ -27,6 +27,7 @@ from .kinds import criterion, factorization, point_smoothness, precision, smooth
 from .kinds import proof, pseudo_spline, row_smoothness, symbol
 from .kinds import construction, difference, method, reach
 from .outcome import VERDICTS, Outcome
+from .progress import Progress
 from .transcription import Claim, SchemeEntry, Transcription, TranscriptionError, load
 
 FORMAT = "subdivcheck-certificate/1"
@@ -68,6 +69,10 @@ class CheckError(RuntimeError):
     pass
 
 
+#: Exceptions that no check raises on purpose: caught, they are reported as a checker defect.
+DEFECTS = (KeyError, TypeError, ValueError, IndexError, AttributeError, ArithmeticError)
+
+
 def certificate_path(proofs: Path, claim_id: str) -> Path:
     paper, place = claim_id.split(":", 1)
     return proofs / paper / f"{place}.json"
@@ -90,14 +95,22 @@ def load_certificate(path: Path, claim: Claim, scheme: SchemeEntry) -> dict:
 
 
 def check_claim(claim: Claim, scheme: SchemeEntry, proofs: Path) -> dict:
-    """One claim's verdict entry."""
+    """One claim's verdict entry.
+
+    A certificate that fails a check (CertificateError, or an expression that does not parse) does
+    not verify; any other exception while checking (KeyError, TypeError, IndexError, ...) is a
+    checker defect: the certificate was malformed in a way no check names, or the checker has a bug.
+    Both stop the run; the message says which it was."""
     path = certificate_path(proofs, claim.id)
     try:
         outcome = COMPARE[claim.kind](claim, scheme, load_certificate(path, claim, scheme))
-    except (CertificateError, KeyError, TypeError, ValueError) as error:
-        if isinstance(error, (TranscriptionError, CheckError)):
-            raise
+    except (TranscriptionError, CheckError):
+        raise
+    except (CertificateError, ParseError) as error:
         raise CheckError(f"{path}: certificate for {claim.id} does not verify: {error}") from None
+    except DEFECTS as error:
+        raise CheckError(f"{path}: checker defect while checking {claim.id}: "
+                         f"{type(error).__name__}: {error}") from None
     certificate = path.as_posix()
     assert outcome.verdict in VERDICTS
     return {"id": claim.id, "paper": claim.paper, "location": claim.location, "statement": claim.statement,
@@ -117,27 +130,43 @@ def _check_in_worker(path: str, claim_id: str, proofs: Path) -> dict:
     return check_claim(claim, transcription.schemes.get(claim.scheme), proofs)
 
 
-def run(papers: Path, proofs: Path, only: set[str] | None = None, jobs: int = 1) -> dict:
+def run(papers: Path, proofs: Path, only: set[str] | None = None, jobs: int = 1,
+        show_progress: bool = False) -> dict:
     """Check every claim (or those in ``only``), in ``jobs`` processes; the result is sorted by id,
-    so it does not depend on the number of processes."""
+    so it does not depend on the number of processes. ``complete`` says whether every claim of
+    every transcription was checked (a run restricted by ``only`` is partial)."""
     transcriptions = [load(path) for path in sorted(papers.glob("*.toml"))]
     if not transcriptions:
         raise CheckError(f"{papers}: no transcriptions (*.toml)")
     tasks = [(t, claim) for t in transcriptions for claim in t.claims if only is None or claim.id in only]
     if only is not None and len(tasks) != len(only):
         raise CheckError(f"unknown claim id(s): {', '.join(sorted(only - {c.id for _, c in tasks}))}")
+    totals = Counter(claim.paper for _, claim in tasks)
+    groups = {t.paper["id"]: totals[t.paper["id"]] for t in transcriptions if totals[t.paper["id"]]}
+    progress = Progress("check", groups, enabled=show_progress and len(tasks) > 1)
+    claims = []
     if jobs > 1 and len(tasks) > 1:
         # workers re-read the transcriptions: sympy polynomials do not survive pickling intact
         with ProcessPoolExecutor(max_workers=jobs) as pool:
-            claims = list(pool.map(_check_in_worker, [str(t.path) for t, _ in tasks],
-                                   [c.id for _, c in tasks], [proofs] * len(tasks), chunksize=1))
+            futures = [pool.submit(_check_in_worker, str(t.path), c.id, proofs) for t, c in tasks]
+            try:
+                for future in as_completed(futures):
+                    claims.append(future.result())
+                    progress.done(claims[-1]["paper"])
+            except BaseException:
+                for future in futures:
+                    future.cancel()
+                raise
     else:
-        claims = [check_claim(claim, t.schemes.get(claim.scheme), proofs) for t, claim in tasks]
+        for t, claim in tasks:
+            claims.append(check_claim(claim, t.schemes.get(claim.scheme), proofs))
+            progress.done(claim.paper)
+    progress.close()
     claims.sort(key=lambda c: c["id"])
     summary = {t.paper["id"]: {v: 0 for v in VERDICTS} for t in transcriptions}
     for (paper, verdict), count in Counter((c["paper"], c["verdict"]) for c in claims).items():
         summary[paper][verdict] = count
-    return {"format": "subdivcheck-verdicts/1",
+    return {"format": "subdivcheck-verdicts/1", "complete": only is None,
             "papers": [{k: t.paper.get(k, "") for k in ("id", "title_en", "title_zh", "authors", "venue")}
                        for t in transcriptions],
             "environment": {"python": platform.python_version(), "python-flint": flint.__version__,
@@ -157,20 +186,30 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--papers", type=Path, default=Path("checks/papers"))
     parser.add_argument("--proofs", type=Path, default=Path("proofs"))
-    parser.add_argument("--out", type=Path, default=Path("build/verdicts.json"))
+    parser.add_argument("--out", type=Path, default=None,
+                        help="verdicts file (default: build/verdicts.json for a full run; with --only, "
+                             "the entries are printed and nothing is written unless --out is given)")
     parser.add_argument("--only", action="append", metavar="CLAIM_ID",
-                        help="check only this claim (repeatable; for tests and debugging)")
+                        help="check only this claim (repeatable): print its verdict entry as JSON")
     parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="worker processes")
     args = parser.parse_args(argv)
+    out = args.out if args.out is not None or args.only else Path("build/verdicts.json")
     try:
-        result = run(args.papers, args.proofs, set(args.only) if args.only else None, max(1, args.jobs))
+        result = run(args.papers, args.proofs, set(args.only) if args.only else None, max(1, args.jobs),
+                     show_progress=not args.only)
     except (TranscriptionError, CheckError, CertificateError, ParseError) as error:
         print(f"check: error: {error}", file=sys.stderr)
         return 1
-    write_atomically(args.out, json.dumps(result, sort_keys=True, indent=1, ensure_ascii=False) + "\n")
+    if out is None:  # a partial run never replaces the full verdicts: it prints its entries
+        entries = result["claims"]
+        print(json.dumps(entries[0] if len(entries) == 1 else entries, sort_keys=True, indent=1,
+                         ensure_ascii=False))
+        return 0
+    write_atomically(out, json.dumps(result, sort_keys=True, indent=1, ensure_ascii=False) + "\n")
     counts = ", ".join(f"{paper}: " + ", ".join(f"{n} {v}" for v, n in s.items() if n)
                        for paper, s in result["summary"].items())
-    print(f"check: {len(result['claims'])} claims verified ({counts}) -> {args.out}")
+    scope = "" if result["complete"] else " (partial: --only)"
+    print(f"check: {len(result['claims'])} claims verified ({counts}) -> {out}{scope}")
     return 0
 
 

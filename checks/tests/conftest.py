@@ -2,6 +2,7 @@
 runner for the checker's command line."""
 from __future__ import annotations
 
+import importlib.util
 import json
 import shutil
 import sys
@@ -68,6 +69,28 @@ class Workspace:
         path.write_text(text.replace(old, new, 1))
 
 
+def assert_caught(message: str, certificate: Path, check: str) -> None:
+    """A run failed on ``certificate`` through the named check: the message names the file and the
+    check, and is not the checker-defect message of a crash (KeyError, TypeError, ...)."""
+    assert str(certificate) in message, message
+    assert "checker defect" not in message, message
+    assert check in message, message
+
+
 @pytest.fixture
 def workspace(tmp_path: Path) -> Workspace:
     return Workspace(tmp_path)
+
+
+HAVE = {"sage": importlib.util.find_spec("sage") is not None and
+        importlib.util.find_spec("sage.all__sagemath_modules") is not None,
+        "tex": shutil.which("latexmk") is not None and shutil.which("pdftotext") is not None}
+
+
+def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
+    """Skip a test marked ``sage`` or ``tex`` where that tool is missing (markers in pytest.ini);
+    a test with neither marker never needs them."""
+    for item in items:
+        for tool, present in HAVE.items():
+            if item.get_closest_marker(tool) and not present:
+                item.add_marker(pytest.mark.skip(reason=f"{tool} is not installed"))

@@ -51,9 +51,7 @@ def contains(answer: dict, value: float) -> bool:
     return Fraction(answer["holder_lower"]) <= Fraction(value) <= Fraction(answer["holder_upper"])
 
 
-@pytest.fixture(scope="module", autouse=True)
-def _sage():
-    pytest.importorskip("sage.all__sagemath_modules")
+pytestmark = pytest.mark.sage  # the analyzer runs the prover
 
 
 @pytest.mark.parametrize("degree", [1, 2, 3, 4])

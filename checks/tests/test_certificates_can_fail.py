@@ -1,8 +1,10 @@
-"""Every kind of certificate: a corrupted one is rejected (non-zero exit, the file named), and
-the previous verdicts file is left as it was."""
+"""Every kind of certificate: a corrupted one is rejected by the check that names it (non-zero exit,
+the file and the check named), and the previous verdicts file is left as it was."""
 from __future__ import annotations
 
 import pytest
+
+from conftest import assert_caught
 
 C = "huang2006:"
 
@@ -43,16 +45,39 @@ CORRUPTIONS = {
 }
 
 
+#: The check that must catch each corruption (its message): a corruption caught only by a crash
+#: (a checker defect) or by another check fails the test.
+CAUGHT_BY = {
+    'characteristic polynomial': 'characteristic polynomial differs from det(xI - M) at theta = 0',
+    'claim id': "certificate field 'claim' is not 'huang2006:remark2.precision'",
+    'criterion cell decision': 'decision at sample -3 differs',
+    'criterion crossing polynomial': 'crossing polynomials of theta + x differ',
+    'criterion endpoint': 'a candidate is not a crossing',
+    'criterion missing candidate': 'the candidate list is incomplete',
+    'criterion sample outside its cell': 'sample 1 is not inside its cell',
+    'eigenvalue factor multiplicity': 'the factors do not multiply back to the characteristic polynomial',
+    'factorization d_k': 'a^k z^((a-1)(k+1)) m(z) != sigma^(k+1) d_k(z)',
+    'factorization k': 'k = 2 is not the number of factors that can be extracted (1)',
+    'local matrix entry': "a local-matrix entry differs from m_{j - a j'}",
+    'local order': 'orders differ from ceil(w/(a-1))',
+    'mask coefficient': "the certificate's mask is not the mask of the printed rules",
+    'reproduction degree': 'generic degree of reproduction differs',
+    'special criterion decision': 'decisions at 1/16 differ',
+    'special spectrum': 'the factors do not multiply back to the characteristic polynomial',
+    'special value': 'special values [1/8] differ from [1/16]',
+    'width': 'width differs from the mask',
+}
+
+
 @pytest.mark.parametrize("name", sorted(CORRUPTIONS))
 def test_corrupt_certificate_is_rejected(workspace, capsys, name):
     claim_id, change = CORRUPTIONS[name]
-    assert workspace.check(claim_id) == 0
-    before = workspace.out.read_bytes()
+    workspace.out.parent.mkdir(parents=True)
+    workspace.out.write_text("previous verdicts\n")
     workspace.edit_certificate(claim_id, change)
     assert workspace.check(claim_id) == 1
-    message = capsys.readouterr().err
-    assert str(workspace.certificate(claim_id)) in message, message
-    assert workspace.out.read_bytes() == before
+    assert_caught(capsys.readouterr().err, workspace.certificate(claim_id), CAUGHT_BY[name])
+    assert workspace.out.read_text() == "previous verdicts\n"
 
 
 def test_unreadable_certificate(workspace, capsys):

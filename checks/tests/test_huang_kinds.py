@@ -8,6 +8,8 @@ import re
 
 import pytest
 
+from conftest import assert_caught
+
 C = "huang2006:"
 
 
@@ -74,17 +76,48 @@ CORRUPTIONS = {
 }
 
 
+#: The check that must catch each corruption (its message): a corruption caught only by a crash
+#: (a checker defect) or by another check fails the test.
+CAUGHT_BY = {
+    'construction: d_k': 'd_2 differs',
+    'construction: family': "the family's coefficients differ",
+    'construction: final values': 'the final coefficients differ',
+    'construction: remainder': 'step 0: the remainder of a m^(0) / sigma is not zero',
+    'construction: sequence entry': 'a sequence m^(k) differs',
+    'construction: solved value': 'step 3: the solution for a4 differs',
+    'difference: an entry of D_k': "an entry of D_1 differs from d_(j - a j')",
+    'difference: d_k': 'd_3 differs',
+    'difference: identity decision': 'the spectral identity for k = 1: decision differs',
+    'difference: special value block': 'special values differ',
+    'difference: the window of D_k': 'the window of D_2 is not the first N-k-1 offsets',
+    'endpoint: candidate': 'candidates are not sorted with disjoint intervals',
+    'max level: a higher set dropped': 'the certificate must give the sets of every level above the claim',
+    'max level: claimed level': 'the certificate must give the sets of every level above the claim',
+    'max level: special decision': 'decision at 3/256, level 4 differs',
+    'max level: witness': 'Step 4 does not hold at the witness 1/5',
+    "romani: Romani's d_k": "Romani's d_0 differs",
+    'romani: mixed invariance': 'window invariance decisions differ',
+    'romani: transition matrix': "a transition matrix of romani's d_2 differs",
+    'romani: window': 'windows of D_k',
+    'rules: residues': 'residues of the rule set differ',
+    'rules: symmetry': 'symmetry decision differs',
+    'step4: corrected-bound cell': 'decision at sample 0 differs',
+    'step4: printed-bound emptiness': 'empty_reason is wrong',
+    'step4: radius': 'radius is not 1/3',
+    'windows: invariance': 'invariance of the window of order 5',
+    'windows: mark point': 'order 5 is a vertex window',
+}
+
+
 @pytest.mark.parametrize("name", sorted(CORRUPTIONS))
 def test_corrupt_certificate_is_rejected(workspace, capsys, name):
     claim_id, change = CORRUPTIONS[name]
-    keep_only(workspace, {claim_id})
-    assert workspace.check() == 0
-    before = workspace.out.read_bytes()
+    workspace.out.parent.mkdir(parents=True)
+    workspace.out.write_text("previous verdicts\n")
     workspace.edit_certificate(claim_id, change)
-    assert workspace.check() == 1
-    message = capsys.readouterr().err
-    assert str(workspace.certificate(claim_id)) in message, message
-    assert workspace.out.read_bytes() == before
+    assert workspace.check(claim_id) == 1
+    assert_caught(capsys.readouterr().err, workspace.certificate(claim_id), CAUGHT_BY[name])
+    assert workspace.out.read_text() == "previous verdicts\n"
 
 
 # claim, text in the transcription, replacement, verdict before, verdict after. The replacements are

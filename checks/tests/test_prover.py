@@ -13,7 +13,7 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
 PY = sys.executable
-pytest.importorskip("sage.all__sagemath_modules")
+pytestmark = pytest.mark.sage  # every test here runs the prover
 
 
 def derive(out: Path, transcription: Path) -> subprocess.CompletedProcess:

@@ -12,7 +12,7 @@ from pathlib import Path
 import pytest
 
 CHECKS = Path(__file__).resolve().parents[1]
-pytestmark = pytest.mark.skipif(shutil.which("latexmk") is None, reason="latexmk not on PATH")
+pytestmark = pytest.mark.tex  # every test here builds the report with latexmk
 
 
 def claim(cid: str, verdict: str, **fields: str | None) -> dict[str, str | None]:

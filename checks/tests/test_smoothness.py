@@ -14,14 +14,17 @@ Textbook facts pinned here (each derived by the prover and re-verified by the ch
 from __future__ import annotations
 
 import json
-import re
 import os
+import re
 import subprocess
 import sys
+from fractions import Fraction
 from pathlib import Path
 
 import pytest
 import sympy
+
+from conftest import assert_caught
 
 ROOT = Path(__file__).resolve().parents[2]
 C = "huang2006:"
@@ -74,7 +77,6 @@ published = {{ set = "[-1, 1]" }}
 
 @pytest.fixture(scope="module")
 def textbook(tmp_path_factory) -> dict[str, dict]:
-    pytest.importorskip("sage.all__sagemath_modules")
     base = tmp_path_factory.mktemp("textbook")
     (base / "papers").mkdir()
     (base / "papers" / "textbook.toml").write_text(TEXTBOOK + _claims())
@@ -90,6 +92,7 @@ def textbook(tmp_path_factory) -> dict[str, dict]:
     return {c["id"]: c for c in json.loads(out.read_text())["claims"]}
 
 
+@pytest.mark.sage
 @pytest.mark.parametrize("scheme,level", sorted(PINS))
 def test_textbook_smoothness(textbook, scheme, level):
     entry = textbook[f"textbook:{scheme}.c{level}"]
@@ -100,7 +103,10 @@ def test_four_point_verdicts(workspace):
     assert workspace.check(C + "thm3.1", C + "thm3.2") == 0
     v = workspace.verdicts()
     assert v[C + "thm3.1"]["verdict"] == "supported"
-    assert "99." in v[C + "thm3.1"]["note"]
+    certified = re.match(r"C\^0 certified on \[(\S+), (\S+)\];", v[C + "thm3.1"]["derived"])
+    assert certified, v[C + "thm3.1"]["derived"]
+    lo, hi = (Fraction(end) for end in certified.groups())
+    assert -Fraction(1, 2) < lo < hi < Fraction(1, 2) and hi - lo >= Fraction(99, 100)  # of the length 1
     assert "exactly 2" in v[C + "thm3.1"]["note"]  # Hoelder exponent at theta = 1/16
     thm32 = v[C + "thm3.2"]
     assert thm32["verdict"] == "refuted"
@@ -174,12 +180,41 @@ def _bump_gamma(piece: dict) -> None:
     piece["gamma"] = f"{int(num) - 1}/{den or 1}"
 
 
+#: The check that must catch each corruption (its message): a corruption caught only by a crash
+#: (a checker defect) or by another check fails the test.
+CAUGHT_BY = {
+    'cover interval left out': 'the certified union differs from the union of the verified pieces',
+    'difference scheme': 'the difference scheme q_k or its index range differs',
+    'hoelder radius': 'rho(T_w) >= 1/3 does not hold',
+    'missing boundary candidate': 'the candidate list is incomplete',
+    'norm bound too small': 'gamma on',
+    'piece stretched': 'T_0 maps vertex 0 to norm',
+    'point: a level skipped': 'the proved levels must be 0, 1, ... in order',
+    'point: divisibility': 'divisibility by sigma^2 at 2/9 differs',
+    'point: polytope norm': 'gamma on',
+    'point: refuting word': 'characteristic polynomial of T_[1, 1, 1] differs at theta = 0',
+    'polytope vertex altered': 'gamma on',
+    'reach: criterion level': 'the certificate must give the sets of every level above the claim',
+    'reach: top-level cover': 'the certified union differs from the union of the verified pieces',
+    'row: a higher class altered': 'slice the row, C^2: the certified union differs',
+    'row: classes out of order': 'the classes must be the levels above, in order',
+    'row: family member relabelled': "slice j = 8: the certificate's mask is not the mask of the printed rules",
+    'row: free parameters': 'the free parameters differ',
+    'row: slice mask': "slice the row: the certificate's mask is not the mask of the printed rules",
+    'row: slice refutation': 'slice the row: characteristic polynomial of T_[0, 1] differs',
+    'wrong cell decision': 'decision at sample 0 differs',
+    'wrong characteristic polynomial': 'characteristic polynomial of T_[0, 1] differs at theta = 0',
+    'wrong count outside the circle': 'count of roots outside the unit circle at 1/4 differs',
+    'wrong product word': 'characteristic polynomial of T_[0, 0] differs at theta = 0',
+}
+
+
 @pytest.mark.parametrize("name", sorted(CORRUPTIONS))
 def test_corrupt_smoothness_certificate_is_rejected(workspace, capsys, name):
     claim_id, change = CORRUPTIONS[name]
     workspace.edit_certificate(claim_id, change)
     assert workspace.check(claim_id) == 1
-    assert str(workspace.certificate(claim_id)) in capsys.readouterr().err
+    assert_caught(capsys.readouterr().err, workspace.certificate(claim_id), CAUGHT_BY[name])
 
 
 S31 = 'statement = "For -1/2 < theta < 1/2 the four-point scheme is C^0 for every initial polygon."\npublished = '

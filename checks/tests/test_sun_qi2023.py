@@ -12,7 +12,7 @@ from pathlib import Path
 import pytest
 import sympy
 
-from conftest import Workspace
+from conftest import Workspace, assert_caught
 
 ROOT = Path(__file__).resolve().parents[2]
 P = "sun_qi2023:"
@@ -49,16 +49,33 @@ CORRUPTIONS = {
 }
 
 
+#: The check that must catch each corruption (its message): a corruption caught only by a crash
+#: (a checker defect) or by another check fails the test.
+CAUGHT_BY = {
+    'base: derivative': 'derivatives a^(k)(1) differ',
+    'lemma: refinement degree': 'refinement degree differs',
+    'lemma: shift': 'refinement degree differs',
+    'proof: Groebner basis': 'the Groebner basis of the first 4 equations differs',
+    'proof: Leibniz system': 'the Leibniz system differs',
+    'pseudo-spline: cofactor': 'the pseudo-spline cofactor differs',
+    'pseudo-spline: sample mask': 'the type-II mask at (m, l) = (3, 1) differs from the reference',
+    'row: family sample': 'the family at j = 4 differs from the transcription',
+    'row: generation degree': 'generation degree differs',
+    'row: refinement degree': 'refinement degree differs',
+    'row: solved parameter': 'alpha1 differs',
+    'row: special value': 'special values differ',
+}
+
+
 @pytest.mark.parametrize("name", sorted(CORRUPTIONS))
 def test_corrupt_certificate_is_rejected(sq, capsys, name):
     claim_id, change = CORRUPTIONS[name]
-    assert sq.check() == 0
-    before = sq.out.read_bytes()
+    sq.out.parent.mkdir(parents=True)
+    sq.out.write_text("previous verdicts\n")
     sq.edit_certificate(claim_id, change)
-    assert sq.check() == 1
-    message = capsys.readouterr().err
-    assert str(sq.certificate(claim_id)) in message, message
-    assert sq.out.read_bytes() == before
+    assert sq.check(claim_id) == 1
+    assert_caught(capsys.readouterr().err, sq.certificate(claim_id), CAUGHT_BY[name])
+    assert sq.out.read_text() == "previous verdicts\n"
 
 
 ALTERATIONS = {
@@ -84,17 +101,16 @@ ALTERATIONS = {
 @pytest.mark.parametrize("name", sorted(ALTERATIONS))
 def test_altered_value_changes_the_verdict(sq, name):
     claim_id, old, new, before, after = ALTERATIONS[name]
-    assert sq.check() == 0
+    assert sq.check(claim_id) == 0
     assert sq.verdicts()[claim_id]["verdict"] == before
     sq.edit_transcription(old, new, paper="sun_qi2023")
-    assert sq.check() == 0
+    assert sq.check(claim_id) == 0
     assert sq.verdicts()[claim_id]["verdict"] == after
 
 
 def test_bad_symbol_names_file_and_entry(sq, capsys):
-    assert sq.check() == 0
     sq.edit_transcription('symbol = "2*z^(-2)*((1+z)/2)^4"', 'symbol = "2*z^(-2)*((1+z)/2)^4/(1+z)"', paper="sun_qi2023")
-    assert sq.check() == 1
+    assert sq.check(P + "sec4.1.1.j4") == 1
     message = capsys.readouterr().err
     assert "sun_qi2023.toml" in message and "schemes.bspline4" in message, message
 
@@ -112,18 +128,19 @@ def test_definition2_against_textbook_facts():
     assert sympy.expand(2 * _at(reference_z, 2, 1) - four_point) == 0
 
 
-def test_symmetric_symbols_satisfy_the_conditions_on_a():
-    """For a symmetric a(z) = a(1/z) with a(1) = 2 the odd derivatives of a(e^s) vanish, so
+@pytest.mark.parametrize("key", ["bspline4", "bspline6", "bspline_j", "dd4", "ex_cubic"])
+def test_derivatives_of_symmetric_symbols_satisfy_the_conditions_on_a(key):
+    """The checker's derivatives a^(k)(1) (kinds/symbol.py) of the transcription's symmetric
+    binary symbols a(z) = a(1/z), a(1) = 2: the odd derivatives of a(e^s) vanish, so a'(1) = 0,
     a''(1) = -a'''(1)/3 and a'''(1) = -(10 a''''(1) + a^(5)(1))/20 (the conditions of Theorem 2)."""
-    z = sympy.Symbol("z")
-    a = (z**-2 + z**2) * sympy.Rational(1, 7) + (z**-1 + z) * sympy.Rational(2, 7) + sympy.Rational(8, 7)
-    d = [sympy.diff(a, z, k).subs(z, 1) for k in range(6)]
+    from subdivcheck.kinds.symbol import derivatives
+    from subdivcheck.transcription import load
+
+    scheme = load(ROOT / "checks" / "papers" / "sun_qi2023.toml").schemes[key]
+    d = derivatives(scheme, sympy.Integer(1), 6)
     assert d[0] == 2 and d[1] == 0
-    assert d[2] == -d[3] / 3
-    assert d[3] == -(10 * d[4] + d[5]) / 20
-
-
-sage = pytest.importorskip("sage.all__sagemath_modules")
+    assert sympy.expand(d[2] + d[3] / 3) == 0
+    assert sympy.expand(d[3] + (10 * d[4] + d[5]) / 20) == 0
 
 
 def _derive(out: Path, transcription: Path) -> subprocess.CompletedProcess:
@@ -132,6 +149,7 @@ def _derive(out: Path, transcription: Path) -> subprocess.CompletedProcess:
                            str(out), str(transcription)], capture_output=True, text=True, env=env)
 
 
+@pytest.mark.sage
 def test_published_values_never_reach_the_prover(tmp_path):
     source = (ROOT / "checks" / "papers" / "sun_qi2023.toml").read_text()
     altered = (source.replace('"-j/8"', '"-j/9"').replace("published = { degree = 3", "published = { degree = 9")
@@ -147,6 +165,7 @@ def test_published_values_never_reach_the_prover(tmp_path):
                            shallow=False), name
 
 
+@pytest.mark.sage
 def test_prover_pseudo_spline_textbook():
     sys.path.insert(0, str(ROOT / "sage"))
     from subdivlib import pseudo_spline

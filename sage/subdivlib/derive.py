@@ -281,8 +281,10 @@ def derive_paper(transcription: Path, out_dir: Path,
     analyses = {key: Analysis(Scheme.from_definition(d)) for key, d in definitions.schemes.items()}
     for analysis in analyses.values():
         analysis.transcription = transcription  # read by derivations of definitions beyond the rules
+    done = encode.progress(f"{definitions.paper}: claims", len(definitions.questions))
     with encode.staged(out_dir, definitions.paper) as staging:
         for question in definitions.questions:
+            next(done)
             if question.kind not in derivations:
                 continue  # a claim checked without a certificate (e.g. a citation)
             analysis = analyses[question.scheme]

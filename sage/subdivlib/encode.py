@@ -12,7 +12,9 @@ from __future__ import annotations
 
 import json
 import shutil
+import sys
 import tempfile
+import time
 from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
@@ -98,3 +100,15 @@ def staged(out_dir: Path, paper: str) -> Iterator[Path]:
             shutil.move(str(produced), str(target))
     finally:
         shutil.rmtree(staging, ignore_errors=True)
+
+
+def progress(label: str, total: int, interval: float = 5.0) -> Iterator[int]:
+    """Count ``label`` items done (``next`` after each) with a plain line on stderr at most every
+    ``interval`` seconds: ``derive <label> <done>/<total>``. The papers are derived in parallel
+    processes sharing one terminal, so there is no redrawn bar; the certificates are unaffected."""
+    last = time.monotonic()
+    for done in range(1, total + 1):
+        if time.monotonic() - last >= interval and done < total:
+            print(f"derive {label} {done}/{total}", file=sys.stderr, flush=True)
+            last = time.monotonic()
+        yield done

@@ -309,9 +309,10 @@ def slice_certificates(jobs: list[tuple[Scheme, int]], workers: int) -> dict[tup
     keys = sorted(unique)
     if workers > 1 and len(keys) > 1:
         with multiprocessing.get_context("fork").Pool(workers) as pool:
-            bodies = pool.map(_slice_certificate, [unique[k] for k in keys], chunksize=1)
+            bodies = [body for body, _ in zip(pool.imap(_slice_certificate, [unique[k] for k in keys], chunksize=1),
+                                              encode.progress("sun_qi2023: row slices", len(keys)))]
     else:
-        bodies = [_slice_certificate(unique[k]) for k in keys]
+        bodies = [_slice_certificate(unique[k]) for k, _ in zip(keys, encode.progress("sun_qi2023: row slices", len(keys)))]
     return dict(zip(keys, bodies))
 
 
@@ -382,8 +383,10 @@ def derive(transcription: Path, out_dir: Path) -> int:
             raise
         raise DefinitionError(f"{transcription}: a row_continuity claim: {error}") from None
     certificates = slice_certificates(jobs, min(2, os.cpu_count() or 1))
+    done = encode.progress(f"{definitions.paper}: claims", len(definitions.questions))
     with encode.staged(out_dir, definitions.paper) as staging:
         for q in definitions.questions:
+            next(done)
             base = bases.get(q.scheme)
             try:
                 if q.kind == "table_row":
