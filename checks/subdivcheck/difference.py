@@ -1,5 +1,5 @@
 """The checker's own difference schemes, transition matrices and joint-spectral-radius checks
-(python-flint, exact; DESIGN.md, "The exact smoothness criterion").
+(python-flint, exact; docs/DESIGN.md, "The exact smoothness criterion").
 
 - ``q_k = a^k m / sigma_a^{k+1}``; ``(T_e)_{ij} = q_{a i - j + e}`` on ``I = [floor(al/(a-1)),
   max(ceil(be/(a-1)) - 1, floor(al/(a-1)))]`` for ``q`` supported on ``[al, be]``: there the largest

@@ -1,5 +1,5 @@
 """``python -m subdivcheck.verdicts``: re-verify every certificate, compare it with the paper, and
-write ``build/verdicts.json`` (DESIGN.md, "Claim identifiers and verdicts").
+write ``build/verdicts.json`` (docs/DESIGN.md, "Claim identifiers and verdicts").
 
 Any malformed transcription entry or certificate that fails to verify stops the run with a message
 naming the file and the entry and a non-zero exit; the previous verdicts file is left untouched

@@ -5,7 +5,7 @@ Huang, Section 2.1, Step 3: ``m(z) = a^{-k} ((1 - z^a) / ((1 - z) z^{a-1}))^{k+1
 with ``k + 1`` the multiplicity of ``sigma_a`` in ``m``. For a one-parameter family the multiplicity
 is generic; it rises exactly at the real roots of the gcd of the coefficients of the remainder of
 ``m / sigma_a^{k+1}`` modulo ``sigma_a``. The parameter is substituted *before* the extra factors are
-extracted there (DESIGN.md, pitfalls).
+extracted there (docs/DESIGN.md, pitfalls).
 """
 from __future__ import annotations
 

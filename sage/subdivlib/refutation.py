@@ -9,7 +9,7 @@ disk is constant, so Schur-Cohn at one rational sample decides a whole cell, and
 outside the disk is strictly outside. A factor whose crossing polynomial vanishes identically has,
 for every ``t``, a root on the circle or a pair ``x, 1/x``: then ``rho >= 1`` everywhere.
 This is the method of ``criterion`` with radius 1 applied to ``chi``; the cell ends are the sharp
-boundary where ``rho(T_w)`` reaches 1 (DESIGN.md, "The exact smoothness criterion").
+boundary where ``rho(T_w)`` reaches 1 (docs/DESIGN.md, "The exact smoothness criterion").
 """
 from __future__ import annotations
 

@@ -1,6 +1,6 @@
 """A uniform stationary scheme of arity ``a``: its mask and its symbol.
 
-Internal convention (DESIGN.md): the rules ``P^{j+1}_{a i + r} = sum_l c_{r,l} P^j_{i+l}`` give the
+Internal convention (docs/DESIGN.md): the rules ``P^{j+1}_{a i + r} = sum_l c_{r,l} P^j_{i+l}`` give the
 mask ``m_{r - a l} = c_{r,l}``, so that ``P^{j+1}_n = sum_i m_{n - a i} P^j_i``; the symbol is the
 Laurent polynomial ``m(z) = sum_n m_n z^n`` over ``QQ[param]``. Huang writes masks from index 0
 (first non-zero entry); :meth:`Scheme.index0_mask` converts at that boundary.

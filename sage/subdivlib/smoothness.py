@@ -1,4 +1,4 @@
-"""The exact smoothness criterion for a one-parameter family, with certificates (DESIGN.md,
+"""The exact smoothness criterion for a one-parameter family, with certificates (docs/DESIGN.md,
 "The exact smoothness criterion"; issue #5).
 
 ``S`` is ``C^k`` where the level-``k`` difference scheme ``q_k = a^k m / sigma_a^{k+1}`` is contractive,

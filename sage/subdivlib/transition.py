@@ -1,6 +1,6 @@
 """The scaled difference scheme of level ``k`` and its transition matrices (exact, over QQ[t]).
 
-``q_k(z) = a^k m(z) / sigma_a(z)^{k+1}`` (DESIGN.md, "The exact smoothness criterion"). By Dyn 2002
+``q_k(z) = a^k m(z) / sigma_a(z)^{k+1}`` (docs/DESIGN.md, "The exact smoothness criterion"). By Dyn 2002
 ("Analysis of convergence and smoothness by the formalism of Laurent polynomials", Thms 2.3-2.5;
 for arity ``a``: Hassan, Ivrissimtzis, Dodgson, Sabin 2002 and Charina-Conti) the scheme is ``C^k``
 when ``S_{q_k}`` is contractive, ``||S_{q_k}^L||_inf < 1`` for some ``L``; conversely ``C^k`` for every

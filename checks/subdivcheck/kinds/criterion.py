@@ -1,4 +1,4 @@
-"""Huang's Step-4 criterion as an exact parameter set (DESIGN.md, "Huang's criterion").
+"""Huang's Step-4 criterion as an exact parameter set (docs/DESIGN.md, "Huang's criterion").
 
 Re-verified from scratch: the characteristic polynomials (rebuilt from the mask), the quotient by
 ``(x - 1)...(x - a^-j)``, the crossing polynomials ``f(r)``, ``f(-r)``, ``Res_x(f, x^n f(r^2/x))`` of each

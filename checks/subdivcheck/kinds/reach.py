@@ -1,7 +1,7 @@
 """The highest continuity class a family reaches (Huang's conclusions: "the six-point scheme is C^3
 in a certain range"), by the exact criterion, re-verified from the mask.
 
-Two certified facts bound it: Huang's criterion is necessary (DESIGN.md), so where it fails at level
+Two certified facts bound it: Huang's criterion is necessary (docs/DESIGN.md), so where it fails at level
 ``L + 1`` for every parameter value (``method.compare_max_level``: the sets of the levels above ``L``
 are empty and the special values are decided) no value gives ``C^{L+1}``; and a polytope piece of the
 level-``L`` continuity certificate (``smoothness.verify``) shows ``C^L`` attained. The published level

@@ -1,4 +1,4 @@
-"""Continuity statements decided by the exact smoothness criterion (DESIGN.md, "The exact smoothness
+"""Continuity statements decided by the exact smoothness criterion (docs/DESIGN.md, "The exact smoothness
 criterion"; issue #5), re-verified from the mask.
 
 ``S`` is ``C^k`` at ``t`` when the JSR of the transition matrices of ``q_k = a^k m / sigma_a^{k+1}`` is
