@@ -109,9 +109,9 @@ test: setup tex
 	@$(MAKE) --no-print-directory verify
 	@$(PY) -m pytest -q checks/tests
 
-# The checker and the report's pure functions: no Sage, no TeX (markers in pytest.ini).
+# The checker and the report's pure functions: no Sage, no TeX, no sweep (markers in pytest.ini).
 test-fast: $(STAMP)
-	@$(PY) -m pytest -q -m 'not sage and not tex' checks/tests
+	@$(PY) -m pytest -q -m 'not sage and not tex and not slow' checks/tests
 
 clean:
 	@rm -rf build .sage

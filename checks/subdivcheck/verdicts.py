@@ -69,9 +69,6 @@ class CheckError(RuntimeError):
     pass
 
 
-#: Exceptions that no check raises on purpose: caught, they are reported as a checker defect.
-DEFECTS = (KeyError, TypeError, ValueError, IndexError, AttributeError, ArithmeticError)
-
 
 def certificate_path(proofs: Path, claim_id: str) -> Path:
     paper, place = claim_id.split(":", 1)
@@ -98,9 +95,9 @@ def check_claim(claim: Claim, scheme: SchemeEntry, proofs: Path) -> dict:
     """One claim's verdict entry.
 
     A certificate that fails a check (CertificateError, or an expression that does not parse) does
-    not verify; any other exception while checking (KeyError, TypeError, IndexError, ...) is a
-    checker defect: the certificate was malformed in a way no check names, or the checker has a bug.
-    Both stop the run; the message says which it was."""
+    not verify; any other exception while checking (KeyError, TypeError, IndexError, an error
+    inside sympy, ...) is a checker defect: the certificate was malformed in a way no check names,
+    or the checker has a bug. Both stop the run; the message says which it was."""
     path = certificate_path(proofs, claim.id)
     try:
         outcome = COMPARE[claim.kind](claim, scheme, load_certificate(path, claim, scheme))
@@ -108,7 +105,7 @@ def check_claim(claim: Claim, scheme: SchemeEntry, proofs: Path) -> dict:
         raise
     except (CertificateError, ParseError) as error:
         raise CheckError(f"{path}: certificate for {claim.id} does not verify: {error}") from None
-    except DEFECTS as error:
+    except Exception as error:  # noqa: BLE001 (every other exception is a defect, named as such)
         raise CheckError(f"{path}: checker defect while checking {claim.id}: "
                          f"{type(error).__name__}: {error}") from None
     certificate = path.as_posix()

@@ -12,6 +12,7 @@ import sys
 from pathlib import Path
 
 import pytest
+import sympy
 
 from conftest import ROOT
 from subdivcheck import report, verdicts
@@ -90,7 +91,8 @@ def test_a_missing_field_is_a_checker_defect_not_a_verdict(workspace, capsys) ->
     assert "does not verify" not in message
 
 
-@pytest.mark.parametrize("error", [KeyError("x"), TypeError("x"), IndexError("x"), ValueError("x")])
+@pytest.mark.parametrize("error", [KeyError("x"), TypeError("x"), IndexError("x"), ValueError("x"),
+                                   sympy.PolynomialError("x"), ZeroDivisionError("x")])
 def test_every_crash_is_a_checker_defect(workspace, capsys, monkeypatch, error) -> None:
     def crash(*_: object) -> None:
         raise error
