@@ -40,6 +40,17 @@ class Workspace:
         paper, place = claim_id.split(":", 1)
         return self.proofs / paper / f"{place}.json"
 
+    def reject(self, claim_id: str, change: Callable[[dict], None], check: str,
+               capsys: pytest.CaptureFixture[str]) -> None:
+        """The certificate of ``claim_id``, changed, fails the named check (``assert_caught``) and
+        leaves the previous verdicts file as it was."""
+        self.out.parent.mkdir(parents=True, exist_ok=True)
+        self.out.write_text("previous verdicts\n")
+        self.edit_certificate(claim_id, change)
+        assert self.check(claim_id) == 1
+        assert_caught(capsys.readouterr().err, self.certificate(claim_id), check)
+        assert self.out.read_text() == "previous verdicts\n"
+
     def edit_certificate(self, claim_id: str, change: Callable[[dict], None]) -> None:
         path = self.certificate(claim_id)
         data = json.loads(path.read_text())

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import pytest
 
-from conftest import assert_caught
 
 C = "huang2006:"
 
@@ -45,8 +44,7 @@ CORRUPTIONS = {
 }
 
 
-#: The check that must catch each corruption (its message): a corruption caught only by a crash
-#: (a checker defect) or by another check fails the test.
+#: The check (its message) that must catch each corruption (conftest.Workspace.reject).
 CAUGHT_BY = {
     'characteristic polynomial': 'characteristic polynomial differs from det(xI - M) at theta = 0',
     'claim id': "certificate field 'claim' is not 'huang2006:remark2.precision'",
@@ -72,12 +70,7 @@ CAUGHT_BY = {
 @pytest.mark.parametrize("name", sorted(CORRUPTIONS))
 def test_corrupt_certificate_is_rejected(workspace, capsys, name):
     claim_id, change = CORRUPTIONS[name]
-    workspace.out.parent.mkdir(parents=True)
-    workspace.out.write_text("previous verdicts\n")
-    workspace.edit_certificate(claim_id, change)
-    assert workspace.check(claim_id) == 1
-    assert_caught(capsys.readouterr().err, workspace.certificate(claim_id), CAUGHT_BY[name])
-    assert workspace.out.read_text() == "previous verdicts\n"
+    workspace.reject(claim_id, change, CAUGHT_BY[name], capsys)
 
 
 def test_unreadable_certificate(workspace, capsys):

@@ -8,7 +8,6 @@ import re
 
 import pytest
 
-from conftest import assert_caught
 
 C = "huang2006:"
 
@@ -76,8 +75,7 @@ CORRUPTIONS = {
 }
 
 
-#: The check that must catch each corruption (its message): a corruption caught only by a crash
-#: (a checker defect) or by another check fails the test.
+#: The check (its message) that must catch each corruption (conftest.Workspace.reject).
 CAUGHT_BY = {
     'construction: d_k': 'd_2 differs',
     'construction: family': "the family's coefficients differ",
@@ -112,12 +110,7 @@ CAUGHT_BY = {
 @pytest.mark.parametrize("name", sorted(CORRUPTIONS))
 def test_corrupt_certificate_is_rejected(workspace, capsys, name):
     claim_id, change = CORRUPTIONS[name]
-    workspace.out.parent.mkdir(parents=True)
-    workspace.out.write_text("previous verdicts\n")
-    workspace.edit_certificate(claim_id, change)
-    assert workspace.check(claim_id) == 1
-    assert_caught(capsys.readouterr().err, workspace.certificate(claim_id), CAUGHT_BY[name])
-    assert workspace.out.read_text() == "previous verdicts\n"
+    workspace.reject(claim_id, change, CAUGHT_BY[name], capsys)
 
 
 # claim, text in the transcription, replacement, verdict before, verdict after. The replacements are

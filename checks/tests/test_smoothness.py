@@ -24,7 +24,6 @@ from pathlib import Path
 import pytest
 import sympy
 
-from conftest import assert_caught
 
 ROOT = Path(__file__).resolve().parents[2]
 C = "huang2006:"
@@ -180,8 +179,7 @@ def _bump_gamma(piece: dict) -> None:
     piece["gamma"] = f"{int(num) - 1}/{den or 1}"
 
 
-#: The check that must catch each corruption (its message): a corruption caught only by a crash
-#: (a checker defect) or by another check fails the test.
+#: The check (its message) that must catch each corruption (conftest.Workspace.reject).
 CAUGHT_BY = {
     'cover interval left out': 'the certified union differs from the union of the verified pieces',
     'difference scheme': 'the difference scheme q_k or its index range differs',
@@ -212,9 +210,7 @@ CAUGHT_BY = {
 @pytest.mark.parametrize("name", sorted(CORRUPTIONS))
 def test_corrupt_smoothness_certificate_is_rejected(workspace, capsys, name):
     claim_id, change = CORRUPTIONS[name]
-    workspace.edit_certificate(claim_id, change)
-    assert workspace.check(claim_id) == 1
-    assert_caught(capsys.readouterr().err, workspace.certificate(claim_id), CAUGHT_BY[name])
+    workspace.reject(claim_id, change, CAUGHT_BY[name], capsys)
 
 
 S31 = 'statement = "For -1/2 < theta < 1/2 the four-point scheme is C^0 for every initial polygon."\npublished = '

@@ -12,7 +12,7 @@ from pathlib import Path
 import pytest
 import sympy
 
-from conftest import Workspace, assert_caught
+from conftest import Workspace
 
 ROOT = Path(__file__).resolve().parents[2]
 P = "sun_qi2023:"
@@ -49,8 +49,7 @@ CORRUPTIONS = {
 }
 
 
-#: The check that must catch each corruption (its message): a corruption caught only by a crash
-#: (a checker defect) or by another check fails the test.
+#: The check (its message) that must catch each corruption (conftest.Workspace.reject).
 CAUGHT_BY = {
     'base: derivative': 'derivatives a^(k)(1) differ',
     'lemma: refinement degree': 'refinement degree differs',
@@ -70,12 +69,7 @@ CAUGHT_BY = {
 @pytest.mark.parametrize("name", sorted(CORRUPTIONS))
 def test_corrupt_certificate_is_rejected(sq, capsys, name):
     claim_id, change = CORRUPTIONS[name]
-    sq.out.parent.mkdir(parents=True)
-    sq.out.write_text("previous verdicts\n")
-    sq.edit_certificate(claim_id, change)
-    assert sq.check(claim_id) == 1
-    assert_caught(capsys.readouterr().err, sq.certificate(claim_id), CAUGHT_BY[name])
-    assert sq.out.read_text() == "previous verdicts\n"
+    sq.reject(claim_id, change, CAUGHT_BY[name], capsys)
 
 
 ALTERATIONS = {
