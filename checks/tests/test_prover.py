@@ -23,15 +23,19 @@ def derive(out: Path, transcription: Path) -> subprocess.CompletedProcess:
 
 
 def test_published_values_never_reach_the_prover(tmp_path):
-    """Altering every published value leaves the certificates byte-identical."""
+    """Altering published values leaves the certificates byte-identical. Only the claims whose
+    entries the alteration changes are derived (the others are `make reproduce`'s business)."""
     source = (ROOT / "checks" / "papers" / "huang2006.toml").read_text()
     altered = source.replace("1/4", "1/5").replace('"1/16"', '"1/17"').replace("k = 1", "k = 9")
-    assert altered != source
-    (tmp_path / "huang2006.toml").write_text(altered)
+    head, *blocks = altered.split("\n[[claims]]\n")
+    assert head == source.split("\n[[claims]]\n")[0]  # the definitions are not altered
+    changed = [b for b, o in zip(blocks, source.split("\n[[claims]]\n")[1:]) if b != o]
+    assert len(changed) >= 10
+    (tmp_path / "huang2006.toml").write_text(head + "".join("\n[[claims]]\n" + b for b in changed))
     result = derive(tmp_path / "proofs", tmp_path / "huang2006.toml")
     assert result.returncode == 0, result.stderr
     comparison = filecmp.dircmp(ROOT / "proofs" / "huang2006", tmp_path / "proofs" / "huang2006")
-    assert not comparison.diff_files and not comparison.left_only and not comparison.right_only
+    assert len(comparison.common_files) == len(changed) and not comparison.right_only
     for name in comparison.common_files:
         assert filecmp.cmp(ROOT / "proofs" / "huang2006" / name, tmp_path / "proofs" / "huang2006" / name, shallow=False)
 
