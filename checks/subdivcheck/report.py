@@ -324,6 +324,7 @@ def main() -> int:
     try:
         data = load(args.verdicts)
         write_fragments(data, args.verdicts, args.proofs, args.out)
+        print(f"report: {len(data['claims'])} claims written as LaTeX; typesetting (latexmk)", file=sys.stderr)
         build(FRAME, args.out)
     except ReportError as e:
         print(f"report: {e}", file=sys.stderr)

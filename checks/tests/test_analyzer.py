@@ -166,6 +166,19 @@ TAMPER = {
     "format": lambda d: d.__setitem__("format", "something-else/1"),
 }
 
+#: The check (its message) that must catch each change.
+CAUGHT_BY = {
+    "criterion cell": "decision at sample 0 differs",
+    "format": "not an analysis certificate",
+    "hoelder radius": "rho(T_w) >= 1/3 does not hold",
+    "mask": "the mask does not sum to the arity 2",
+    "polytope norm": "gamma on [0, 0] is",
+    "refuting word": "characteristic polynomial of T_[0, 1, 1] differs",
+    "reproduction degree": "the reproduction degree differs",
+    "sum rules": "sigma_2^5 is not the exact power of sigma_a dividing the symbol",
+    "tau": "tau differs",
+}
+
 
 @pytest.fixture(scope="module")
 def dd4_certificate(tmp_path_factory) -> Path:
@@ -183,6 +196,7 @@ def test_tampered_certificate_is_rejected(dd4_certificate, tmp_path, name):
     _tamper(path, TAMPER[name])
     result = run("check", str(path))
     assert result.returncode == 1 and str(path) in result.stderr and "Traceback" not in result.stderr, result.stderr
+    assert "does not verify: " + CAUGHT_BY[name] in result.stderr, result.stderr
 
 
 def test_unreadable_certificate(tmp_path):

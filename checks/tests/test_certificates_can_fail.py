@@ -76,4 +76,4 @@ def test_corrupt_certificate_is_rejected(workspace, capsys, name):
 def test_unreadable_certificate(workspace, capsys):
     workspace.certificate(C + "thm3.1.criterion").write_text("{ not json")
     assert workspace.check(C + "thm3.1.criterion") == 1
-    assert "thm3.1.criterion.json" in capsys.readouterr().err
+    assert "thm3.1.criterion.json: unreadable certificate" in capsys.readouterr().err

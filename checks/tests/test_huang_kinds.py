@@ -173,7 +173,8 @@ def test_construction_from_an_altered_template_is_rejected(workspace, capsys):
     workspace.edit_transcription('eliminate = ["a2", "a3", "a1", "a4", "a0", "a5"]',
                                  'eliminate = ["a2", "a1", "a3", "a4", "a0", "a5"]')
     assert workspace.check() == 1
-    assert "sec3.a3.json" in capsys.readouterr().err
+    message = capsys.readouterr().err
+    assert "sec3.a3.json" in message and "does not verify: template header differs" in message, message
 
 
 def test_bad_construction_item(workspace, capsys):
