@@ -83,7 +83,7 @@ build/derive.stamp: $(STAMP) $(PROVER) $(TRANSCRIPTIONS)
 
 # A verdicts file without the full run's marker (a `--only` run told to write there) is never
 # taken for the result: it is checked again.
-VERDICTS_COMPLETE := $(shell grep -qsx ' "complete": true,' build/verdicts.json && echo yes)
+VERDICTS_COMPLETE := $(shell grep -qsE '^ "complete": true,?$$' build/verdicts.json && echo yes)
 
 build/verdicts.json: build/derive.stamp $(CHECKER) $(TRANSCRIPTIONS) $(PROOFS) $(if $(VERDICTS_COMPLETE),,FORCE)
 	@$(CHECK)
