@@ -45,8 +45,6 @@ def decide(claim: Claim, equal: bool, published: Any, derived: Any, note_equal: 
            note_differs: str) -> Outcome:
     """``confirmed`` or ``erratum`` (with the corrected value) for a comparison of values."""
     note = note_equal if equal else note_differs
-    if claim.note:
-        note = f"{note} Transcriber: {claim.note}".strip()
     return Outcome("confirmed" if equal else "erratum", show(published), show(derived),
                    tex(published), tex(derived), note)
 
@@ -56,8 +54,6 @@ def decide_text(claim: Claim, equal: bool, published: object, derived: object, n
     """Like :func:`decide` for values given as text (printed equations), never sympified."""
     text = lambda v: v if isinstance(v, str) else "[" + ", ".join(text(x) for x in v) + "]" if isinstance(v, (list, tuple)) else show(v)  # noqa: E731
     note = note_equal if equal else note_differs
-    if claim.note:
-        note = f"{note} Transcriber: {claim.note}"
     return Outcome("confirmed" if equal else "erratum", text(published), text(derived), None, None, note)
 
 

@@ -38,10 +38,12 @@ def natural(s: str) -> list[Any]:
 # ------------------------------------------------------------------ counts and papers
 
 def counts(data: dict[str, Any]) -> dict[str, dict[str, int]]:
-    """Number of claims per paper and verdict."""
+    """Number of printed claims (``origin`` printed; all claims of an older verdicts file) per paper
+    and verdict: the headline counts (checks/FORMAT.md, "Origins and verdicts")."""
     table = {p["id"]: dict.fromkeys(VERDICTS, 0) for p in data["papers"]}
     for c in data["claims"]:
-        table[c["paper"]][c["verdict"]] += 1
+        if c.get("origin", "printed") == "printed":
+            table[c["paper"]][c["verdict"]] += 1
     return table
 
 

@@ -57,7 +57,20 @@ KINDS: dict[str, set[str]] = {
 }
 #: kinds whose claims need no scheme (statements about formulas)
 SCHEMELESS = {"proof", "pseudo_spline"}
-CLAIM_FIELDS = ("id", "kind", "location", "printed", "statement", "published")
+#: kinds whose claim names several schemes (option ``schemes``, a list of scheme keys) instead of one
+MULTI_SCHEME = {"romani"}
+CLAIM_FIELDS = ("id", "kind", "origin", "location", "printed", "statement", "published")
+#: Where a claim comes from (checks/FORMAT.md, "Origins and verdicts"): ``printed`` (the paper states
+#: it; ``printed`` quotes it), ``implied`` (the paper relies on it without stating it), ``cited`` (quoted
+#: from the literature), ``reconstructed`` (a fact the transcription needs that the paper leaves
+#: implicit), ``example`` (a scheme outside the paper, exercising a kind).
+ORIGINS = ("printed", "implied", "cited", "reconstructed", "example")
+#: An erratum's ``source`` (``author``: mathematics or misprint by the authors; ``text``: very likely
+#: an artefact of the source text) and ``severity`` (``result``, ``misprint``, ``artefact``).
+SOURCES = ("author", "text")
+SEVERITIES = ("result", "misprint", "artefact")
+#: the transcriber's fields that are not kind options
+JUDGEMENT_FIELDS = ("scheme", "note", "source", "severity")
 ID = re.compile(r"[a-z0-9_]+:[a-z0-9_.]+")
 
 
@@ -98,7 +111,11 @@ class Claim:
     statement: str
     published: dict[str, Any]
     options: dict[str, Any]
-    note: str
+    note: str  # the transcriber's judgement (``transcriber_note`` in verdicts.json)
+    origin: str = "printed"
+    #: for a claim the transcriber judges an erratum: ``source`` and ``severity`` (or both empty)
+    source: str = ""
+    severity: str = ""
 
 
 @dataclass(frozen=True)
@@ -231,14 +248,30 @@ def _claim(path: Path, index: int, entry: dict, paper: str, schemes: dict[str, S
     if kind not in KINDS:
         raise TranscriptionError(f"{where}: unknown kind {kind!r} (known: {', '.join(sorted(KINDS))})")
     scheme = str(entry.get("scheme", ""))
-    if scheme not in schemes and not (scheme == "" and kind in SCHEMELESS):
+    if kind in MULTI_SCHEME:
+        listed = entry.get("schemes")
+        if scheme or not isinstance(listed, list) or not listed or any(k not in schemes for k in listed):
+            raise TranscriptionError(f"{where}: a {kind} claim lists known scheme keys in 'schemes' (and no 'scheme')")
+    elif scheme not in schemes and not (scheme == "" and kind in SCHEMELESS):
         raise TranscriptionError(f"{where}: unknown scheme {scheme!r}")
     published = entry["published"]
     if not isinstance(published, dict) or not KINDS[kind] <= set(published):
         raise TranscriptionError(f"{where}: 'published' must have {', '.join(sorted(KINDS[kind]))}")
-    options = {k: v for k, v in entry.items() if k not in CLAIM_FIELDS + ("scheme", "note")}
+    origin, source, severity = (str(entry.get(k, "")) for k in ("origin", "source", "severity"))
+    if origin not in ORIGINS:
+        raise TranscriptionError(f"{where}: origin must be one of {', '.join(ORIGINS)}, not {origin!r}")
+    if origin == "printed" and not str(entry["printed"]).strip():
+        raise TranscriptionError(f"{where}: a printed claim must quote the text in 'printed'")
+    if bool(source) != bool(severity):
+        raise TranscriptionError(f"{where}: an erratum needs both 'source' and 'severity'")
+    if source and source not in SOURCES:
+        raise TranscriptionError(f"{where}: source must be one of {', '.join(SOURCES)}, not {source!r}")
+    if severity and severity not in SEVERITIES:
+        raise TranscriptionError(f"{where}: severity must be one of {', '.join(SEVERITIES)}, not {severity!r}")
+    options = {k: v for k, v in entry.items() if k not in CLAIM_FIELDS + JUDGEMENT_FIELDS}
     return Claim(claim_id, paper, kind, scheme, str(entry["location"]), str(entry["printed"]),
-                 str(entry["statement"]), published, options, str(entry.get("note", "")))
+                 str(entry["statement"]), published, options, str(entry.get("note", "")), origin,
+                 source, severity)
 
 
 def load(path: Path) -> Transcription:

@@ -27,7 +27,7 @@ from .kinds import criterion, factorization, point_smoothness, precision, smooth
 from .kinds import proof, pseudo_spline, row_smoothness, symbol
 from .kinds import construction, difference, method, reach
 from .outcome import VERDICTS, Outcome
-from .transcription import Claim, SchemeEntry, Transcription, TranscriptionError, load
+from .transcription import MULTI_SCHEME, ORIGINS, Claim, SchemeEntry, Transcription, TranscriptionError, load
 
 FORMAT = "subdivcheck-certificate/1"
 Compare = Callable[[Claim, SchemeEntry, dict], Outcome]
@@ -89,22 +89,50 @@ def load_certificate(path: Path, claim: Claim, scheme: SchemeEntry) -> dict:
     return data
 
 
-def check_claim(claim: Claim, scheme: SchemeEntry, proofs: Path) -> dict:
-    """One claim's verdict entry."""
+def counterexample(claim: Claim, outcome: Outcome, certificate: dict) -> object:
+    """The certified counterexample a ``refuted`` verdict rests on: the kind's ``counterexample``
+    field, or for continuity certificates (kinds/smoothness.py) a refuted cell or a failed division."""
+    if outcome.extra.get("counterexample"):
+        return outcome.extra["counterexample"]
+    if claim.kind == "continuity":
+        cells = [c for r in certificate.get("refutations", []) for c in r.get("cells", []) if c.get("refuted")]
+        return cells or (certificate.get("divisible") is False)
+    return None
+
+
+def check_claim(claim: Claim, scheme: SchemeEntry | dict[str, SchemeEntry], proofs: Path) -> dict:
+    """One claim's verdict entry (``scheme``: the listed schemes for a kind in MULTI_SCHEME).
+
+    Verdict rules beyond the kinds (checks/FORMAT.md, "Origins and verdicts"): an ``erratum`` needs the
+    transcriber's ``source`` and ``severity``, a ``refuted`` a certified counterexample."""
     path = certificate_path(proofs, claim.id)
     try:
-        outcome = COMPARE[claim.kind](claim, scheme, load_certificate(path, claim, scheme))
+        certificate = load_certificate(path, claim, None if claim.kind in MULTI_SCHEME else scheme)
+        outcome = COMPARE[claim.kind](claim, scheme, certificate)
     except (CertificateError, KeyError, TypeError, ValueError) as error:
         if isinstance(error, (TranscriptionError, CheckError)):
             raise
         raise CheckError(f"{path}: certificate for {claim.id} does not verify: {error}") from None
-    certificate = path.as_posix()
     assert outcome.verdict in VERDICTS
+    if outcome.verdict == "erratum" and not (claim.source and claim.severity):
+        raise CheckError(f"{claim.id}: verdict erratum, but the transcription gives no 'source' and 'severity'")
+    if outcome.verdict == "refuted" and not counterexample(claim, outcome, certificate):
+        raise CheckError(f"{claim.id}: verdict refuted without a counterexample in {path}")
+    judgement = {"source": claim.source, "severity": claim.severity} if outcome.verdict == "erratum" else {}
+    # kinds that still append the transcriber's note to their own (smoothness, point_smoothness)
+    note = outcome.note.removesuffix(f" Transcriber: {claim.note}") if claim.note else outcome.note
     return {"id": claim.id, "paper": claim.paper, "location": claim.location, "statement": claim.statement,
-            "kind": claim.kind, "printed": claim.printed, "verdict": outcome.verdict,
+            "kind": claim.kind, "origin": claim.origin, "printed": claim.printed, "verdict": outcome.verdict,
             "published": outcome.published, "derived": outcome.derived,
             "published_tex": outcome.published_tex, "derived_tex": outcome.derived_tex,
-            "certificate": certificate, "note": outcome.note, **outcome.extra}
+            "certificate": path.as_posix(), "note": note, "transcriber_note": claim.note, **judgement,
+            **outcome.extra}
+
+
+def _schemes_of(claim: Claim, schemes: dict[str, SchemeEntry]) -> SchemeEntry | dict[str, SchemeEntry] | None:
+    if claim.kind in MULTI_SCHEME:
+        return {key: schemes[key] for key in claim.options["schemes"]}
+    return schemes.get(claim.scheme)
 
 
 _LOADED: dict[str, Transcription] = {}
@@ -114,7 +142,7 @@ def _check_in_worker(path: str, claim_id: str, proofs: Path) -> dict:
     """One claim, in a worker process that loads (once) the transcription it belongs to."""
     transcription = _LOADED.get(path) or _LOADED.setdefault(path, load(Path(path)))
     claim = next(c for c in transcription.claims if c.id == claim_id)
-    return check_claim(claim, transcription.schemes.get(claim.scheme), proofs)
+    return check_claim(claim, _schemes_of(claim, transcription.schemes), proofs)
 
 
 def run(papers: Path, proofs: Path, only: set[str] | None = None, jobs: int = 1) -> dict:
@@ -132,17 +160,20 @@ def run(papers: Path, proofs: Path, only: set[str] | None = None, jobs: int = 1)
             claims = list(pool.map(_check_in_worker, [str(t.path) for t, _ in tasks],
                                    [c.id for _, c in tasks], [proofs] * len(tasks), chunksize=1))
     else:
-        claims = [check_claim(claim, t.schemes.get(claim.scheme), proofs) for t, claim in tasks]
+        claims = [check_claim(claim, _schemes_of(claim, t.schemes), proofs) for t, claim in tasks]
     claims.sort(key=lambda c: c["id"])
     summary = {t.paper["id"]: {v: 0 for v in VERDICTS} for t in transcriptions}
-    for (paper, verdict), count in Counter((c["paper"], c["verdict"]) for c in claims).items():
+    for (paper, verdict), count in Counter((c["paper"], c["verdict"]) for c in claims if c["origin"] == "printed").items():
         summary[paper][verdict] = count
+    by_origin = {t.paper["id"]: {o: {v: 0 for v in VERDICTS} for o in ORIGINS} for t in transcriptions}
+    for (paper, origin, verdict), count in Counter((c["paper"], c["origin"], c["verdict"]) for c in claims).items():
+        by_origin[paper][origin][verdict] = count
     return {"format": "subdivcheck-verdicts/1",
             "papers": [{k: t.paper.get(k, "") for k in ("id", "title_en", "title_zh", "authors", "venue")}
                        for t in transcriptions],
             "environment": {"python": platform.python_version(), "python-flint": flint.__version__,
                             "sympy": sympy.__version__},
-            "summary": summary, "claims": claims}
+            "summary": summary, "summary_by_origin": by_origin, "claims": claims}
 
 
 def write_atomically(path: Path, text: str) -> None:
@@ -170,7 +201,10 @@ def main(argv: list[str] | None = None) -> int:
     write_atomically(args.out, json.dumps(result, sort_keys=True, indent=1, ensure_ascii=False) + "\n")
     counts = ", ".join(f"{paper}: " + ", ".join(f"{n} {v}" for v, n in s.items() if n)
                        for paper, s in result["summary"].items())
-    print(f"check: {len(result['claims'])} claims verified ({counts}) -> {args.out}")
+    others = sum(n for p in result["summary_by_origin"].values() for o, s in p.items() if o != "printed"
+                 for n in s.values())
+    print(f"check: {len(result['claims'])} claims verified (printed: {counts}; {others} of other origins) "
+          f"-> {args.out}")
     return 0
 
 

@@ -16,8 +16,10 @@ from sage.all__sagemath_modules import QQ, PolynomialRing
 
 from .expression import DefinitionError, parse_expression
 
-#: Keys of a claim that carry what the paper states; the prover never sees them.
-PUBLISHED_KEYS = frozenset({"published", "printed", "statement", "note", "location"})
+#: Keys of a claim that carry what the paper states or the transcriber's judgement of it (origin,
+#: erratum source and severity); the prover never sees them.
+PUBLISHED_KEYS = frozenset({"published", "printed", "statement", "note", "location", "origin", "source",
+                            "severity"})
 
 
 @dataclass(frozen=True)

@@ -260,10 +260,23 @@ DERIVATIONS: dict[str, Callable[[Analysis, Question], dict]] = {
     "max_level": max_level_certificate,
     "max_continuity": max_continuity_certificate,
     "difference_spectrum": difference.difference_spectrum_certificate,
-    "romani": difference.romani_certificate,
     "windows": difference.windows_certificate,
     "rules": difference.rules_certificate,
     "construction": construction.construction_certificate,
+}
+
+
+def romani_certificate(analyses: dict[str, Analysis], question: Question) -> dict:
+    """Remark 1 on each listed scheme: its mask and Huang's and Romani's ``d_k`` side by side."""
+    return {"schemes": [{"scheme": key, "arity": analyses[key].scheme.arity,
+                         "parameter": str(analyses[key].scheme.parameter), "mask": analyses[key].mask,
+                         **difference.romani_certificate(analyses[key], question)}
+                        for key in question.options["schemes"]]}
+
+
+#: derivations of claims that name several schemes (option ``schemes``): they get all the analyses
+MULTI_SCHEME: dict[str, Callable[[dict[str, Analysis], Question], dict]] = {
+    "romani": romani_certificate,
 }
 
 
@@ -283,6 +296,11 @@ def derive_paper(transcription: Path, out_dir: Path,
         analysis.transcription = transcription  # read by derivations of definitions beyond the rules
     with encode.staged(out_dir, definitions.paper) as staging:
         for question in definitions.questions:
+            if question.kind in MULTI_SCHEME:
+                body = MULTI_SCHEME[question.kind](analyses, question)
+                certificate = {"format": FORMAT, "claim": question.id, "kind": question.kind, "scheme": "", **body}
+                encode.write(certificate_path(staging, question.id), certificate)
+                continue
             if question.kind not in derivations:
                 continue  # a claim checked without a certificate (e.g. a citation)
             analysis = analyses[question.scheme]

@@ -14,12 +14,14 @@ import flint
 import sympy
 
 from .. import exact
+from ..exact import CertificateError
 from ..local import huang_orders, window
 from ..outcome import Outcome, decide, require, show
 from ..transcription import Claim, SchemeEntry, TranscriptionError, expression
 from .formula import formula
 from .factorization import analyse, sigma
 from .precision import degree as reproduction_degree
+from . import structure
 from .structure import symbol, width
 
 X, Z = sympy.Symbol("x"), sympy.Symbol("z")
@@ -220,7 +222,7 @@ def compare_spectrum(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Ou
         note = ("The spectral relation fails: " + ", ".join(
             f"{r['mark']} k = {r['k']}" + ("" if r["value"] is None else f" at {r['value']}") for r in failing) + ".")
         return Outcome("refuted", show([*forms, published_equivalent]), show([*derived_forms, equivalent]),
-                       None, None, note + (f" Transcriber: {claim.note}" if claim.note else ""))
+                       None, None, note)
     return decide(claim, orders_equal, [*forms, sympy.true], [*derived_forms, sympy.true],
                   f"For every local matrix and every k with sigma^(k+1) | m ({where}): D_k, the local matrix "
                   f"of Huang's d_k on the first N-k-1 offsets of the window (forward differences), is an "
@@ -294,44 +296,52 @@ def verify_romani(scheme: SchemeEntry, certificate: dict) -> list[dict]:
     return results
 
 
-def compare_romani(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome:
-    results = verify_romani(scheme, certificate)
-    a = scheme.arity
+def compare_romani(claim: Claim, schemes: dict[str, SchemeEntry], certificate: dict) -> Outcome:
+    """Remark 1 on every listed scheme. Romani's ``d_k`` (without ``z^(a-1)``) is Huang's shifted by
+    ``z^(-(a-1)(k+1))``: the same scheme up to an index translation. Whether that is an error depends on
+    the window on which Romani takes his local matrix, which his text (not available) would fix: so
+    ``open`` unless the certificates show a difference that no window convention removes (``confirmed``
+    then) or another factor than the printed one (``erratum``)."""
+    entries = certificate["schemes"]
+    require([e["scheme"] for e in entries] == list(schemes), "one entry per listed scheme, in order")
     printed = formula(claim.published["missing"], {"z", "a"}, f"{claim.id}: published.missing")
-    missing = sympy.expand(printed.subs(sympy.Symbol("a"), a))
-    per_factor = {sympy.expand(sympy.simplify(r["ratio"] ** sympy.Rational(1, r["k"] + 1))) for r in results}
-    ratios_equal = all(sympy.expand(r["ratio"] - missing ** (r["k"] + 1)) == 0 for r in results)
-    consequential = not all(r["invariant"] and r["same_matrix"] and r["same_transitions"] for r in results)
     published_error = bool(claim.published["in_error"])
-
-    def half(offsets2: list[int]) -> str:
-        return "{" + ", ".join(show(sympy.Rational(o, 2)) for o in offsets2) + "}"
-
-    details = "; ".join(
-        f"k = {r['k']}, {r['mark']}: Huang's window {half(r['windows'][0])}, Romani's {half(r['windows'][1])}"
-        + ("" if r["mixed_invariant"] else " (Romani's d_k on Huang's window is not invariant)")
-        + (" (Romani's d_k on Huang's window is invariant but has another spectrum)"
-           if r["mixed_invariant"] and not r["mixed_same"] else "")
-        for r in results)
-    facts = (f"Huang's d_k / Romani's d_k = z^((a-1)(k+1)) = (z^{a - 1})^(k+1) for k = 0..{max(r['k'] for r in results)}. "
-             f"A shift of a symbol by z^((a-1)t) conjugates its scheme by the index translation i -> i + t at "
-             f"every level: Romani's d_k is the symbol of the backward (k+1)-th divided differences (labelled by "
-             f"the right end), Huang's of the forward ones (left end). Unchanged (certified): both are Laurent "
-             f"polynomials under the same condition; on their invariant windows, translated by k + 1, the local "
-             f"matrices D_k are equal entry for entry, so are their spectra, and the transition matrices "
-             f"T_0..T_{a - 1} are equal with index ranges translated by k + 1. Changed: only the alignment: {details}.")
-    if not ratios_equal:
-        return Outcome("erratum", show([missing, published_error]), show([sorted(per_factor, key=str), consequential]),
-                       None, None, "Romani's and Huang's d_k do not differ by the printed factor. " + facts)
-    if published_error and not consequential:
-        note = ("Refuted as an error of the criterion: the omission of z^(a-1) is a relabelling, not a mistake; "
-                "Theorems 1 and 2 hold with either formula when the local matrix of order N-k-1 is taken on "
-                "the invariant window of the scheme it defines. " + facts)
-        if claim.note:
-            note += f" Transcriber: {claim.note}"
-        return Outcome("refuted", show([missing, published_error]), show([missing, consequential]), None, None, note)
-    return decide(claim, published_error == consequential, [missing, published_error], [missing, consequential],
-                  facts, facts)
+    per_scheme, all_ratios, consequential, factors = [], True, False, set()
+    for entry in entries:
+        scheme = schemes[entry["scheme"]]
+        try:
+            structure.verify_mask(entry, scheme)
+            results = verify_romani(scheme, entry)
+        except CertificateError as error:
+            raise CertificateError(f"scheme {scheme.key}: {error}") from None
+        missing = sympy.expand(printed.subs(sympy.Symbol("a"), scheme.arity))
+        all_ratios = all_ratios and all(sympy.expand(r["ratio"] - missing ** (r["k"] + 1)) == 0 for r in results)
+        factors |= {sympy.expand(sympy.simplify(r["ratio"] ** sympy.Rational(1, r["k"] + 1))) for r in results}
+        consequential = consequential or not all(r["invariant"] and r["same_matrix"] and r["same_transitions"]
+                                                 for r in results)
+        misaligned = sorted({(r["k"], r["mark"]) for r in results if not r["mixed_invariant"]})
+        per_scheme.append(f"{scheme.key} (a = {scheme.arity}, k = 0..{max(r['k'] for r in results)}"
+                          + (f"; Romani's d_k on Huang's window not invariant at "
+                             + ", ".join(f"k = {k} {mark}" for k, mark in misaligned) if misaligned else "") + ")")
+    facts = ("Certified on " + "; ".join(per_scheme) + ": Huang's d_k / Romani's d_k = (z^(a-1))^(k+1); a shift of "
+             "a symbol by z^((a-1)t) conjugates its scheme by the index translation i -> i + t (Romani's d_k: "
+             "backward divided differences, labelled by the right end; Huang's: forward, left end). Both are "
+             "Laurent polynomials under the same condition; on their own invariant windows, translated by "
+             "k + 1, the local matrices D_k are equal entry for entry, so are their spectra, and the transition "
+             "matrices T_0..T_(a-1) are equal with index ranges translated by k + 1. Only Huang's alignment "
+             "(Romani's d_k on Huang's window) can fail to be invariant.")
+    published_value, derived_value = show([printed, published_error]), show([printed, consequential])
+    if not all_ratios:
+        return Outcome("erratum", published_value, show([sorted(factors, key=str), consequential]), None, None,
+                       "Romani's and Huang's d_k do not differ by the printed factor. " + facts)
+    if consequential == published_error:
+        return decide(claim, True, [printed, published_error], [printed, consequential], facts, facts)
+    return Outcome("open", published_value, derived_value, None, None,
+                   "Whether Romani's formula is in error depends on the window on which he takes the local "
+                   "matrix of order N-k-1 (his text is not available): with the invariant window of the scheme "
+                   "his d_k defines, Theorems 1 and 2 hold with either formula; on Huang's window his d_k need not give "
+                   "an invariant neighbourhood (where it does not is listed below). "
+                   + facts)
 
 
 # ---------------------------------------------------------------------- mark points and rule sets

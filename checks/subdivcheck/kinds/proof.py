@@ -137,10 +137,6 @@ def polynomial(text: str, case: str, where: str) -> sympy.Expr:
     return sympy.expand(numerator)
 
 
-def _note(claim: Claim, text: str) -> str:
-    return f"{text} Transcriber: {claim.note}" if claim.note else text
-
-
 def compare(claim: Claim, scheme: SchemeEntry | None, certificate: dict) -> Outcome:
     case, degree, equations = verify(certificate)
     require(case == str(claim.options.get("case")) and degree == int(claim.options.get("degree")),
@@ -158,10 +154,11 @@ def compare(claim: Claim, scheme: SchemeEntry | None, certificate: dict) -> Outc
         if used is None:
             return decide_text(claim, False, printed, exact_value, "", f"S^({degree})(1) = {show(exact_value)}.")
         names = ", ".join(["S(1) = 2"] + [f"S^({k})(1) = 0" for k in range(1, used)])
-        return decide_text(claim, True, printed, exact_value,
-                      f"Not an identity: the exact Leibniz value is {show(exact_value)}; the printed line differs by "
-                      f"{show(sympy.factor(difference))}, which vanishes given the earlier lines ({names}) of the same "
-                      f"system. The line silently uses them; the system stays equivalent.", "")
+        return decide_text(claim, False, printed, exact_value, "",
+                           f"Not an identity: the exact Leibniz value is S^({degree})(1) = {show(exact_value)}; the "
+                           f"printed line differs by {show(sympy.factor(difference))}, which vanishes given the "
+                           f"earlier lines ({names}) of the same system. The line silently uses them; as a line of "
+                           f"the system it is equivalent, so the proof stands.")
     if mode in ("lines", "equivalent"):
         printed = [polynomial(t, case, f"{where}.equations[{i}]") for i, t in enumerate(claim.published["equations"])]
         if mode == "lines":

@@ -103,10 +103,8 @@ def compare(claim: Claim, scheme: SchemeEntry | None, certificate: dict) -> Outc
         require(row["solvable"], "the row has no solution")
         j = sympy.Symbol(scheme.family["index"])
         cofactor = sympy.expand(row["cofactor"].subs(j, 2 * M))
-        pseudo = sympy.expand(_at(sympy.Sum(sympy.binomial(M + L, J) * S**J * C**(L - J), (J, 0, L)), M, l)
-                              .subs({C: COS2, S: SIN2}) if False else
-                              sum(sympy.binomial(M + l, k) * SIN2**k * COS2**(l - k) for k in range(l + 1)))
-        pseudo = sympy.expand(sympy.expand_func(pseudo))
+        pseudo = sympy.expand(sympy.expand_func(
+            sum(sympy.binomial(M + l, k) * SIN2**k * COS2**(l - k) for k in range(l + 1))))
         require(sympy.expand(sparse(certificate["pseudo_cofactor"]) - pseudo) == 0, "the pseudo-spline cofactor differs")
         # a_(2m) = 2 C^m: (2 + z + 1/z)/4 = z^-1 ((1+z)/2)^2, checked on the base and the shift
         f = scheme.family
@@ -115,7 +113,8 @@ def compare(claim: Claim, scheme: SchemeEntry | None, certificate: dict) -> Outc
             and int(claim.published.get("type", 2)) == 2
         return decide_text(claim, equal, [claim.published["l"], claim.published.get("type", 2)], [l, 2],
                       f"With j = 2m, a_j = 2 C^m and the solved b(z) = {show(cofactor)} equals "
-                      f"sum_(k=0)^{l} binom(m+{l}, k) S^k C^({l}-k) exactly in m: S = 2 x (the type-II [m,{l}] mask). "
-                      "It is not a type-I mask (that would need |S/2|^2 = the sum).",
+                      f"sum_(k=0)^{l} binom(m+{l}, k) S^k C^({l}-k) exactly in m: S = 2 x (the type-II [m,{l}] mask) "
+                      "against the corrected Definition 2 (Dong and Shen's type II, a(xi) itself, not the printed "
+                      "a(xi)^2: claim def2.type2). It is not a type-I mask (that would need |S/2|^2 = the sum).",
                       f"The row's S is not 2 x the type-II [m,{l}] mask: b = {show(cofactor)}, expected {show(pseudo)}.")
     raise TranscriptionError(f"{claim.id}: unknown pseudo_spline mode {mode!r}")

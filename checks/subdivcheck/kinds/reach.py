@@ -43,6 +43,4 @@ def compare(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome:
     else:
         verdict = "refuted" if attained else "open"
     note = f"{bound}. {reach}"
-    if claim.note:
-        note = f"{note} Transcriber: {claim.note}"
     return Outcome(verdict, f"C^{published} for some {scheme.parameter}", derived, None, None, note)

@@ -102,6 +102,5 @@ def compare(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome:
         verdict = "open"
         note = (f"Nothing refuted on the slices, and an unbounded set cannot be covered by finitely many "
                 f"pieces: {derived_text}.")
-    if claim.note:
-        note = f"{note} Transcriber: {claim.note}"
-    return Outcome(verdict, str(claim.published["set"]), derived_text, _set_tex(published), None, note)
+    return Outcome(verdict, str(claim.published["set"]), derived_text, _set_tex(published), None, note,
+                   {"counterexample": refutations[0]} if refutations else {})

@@ -293,7 +293,7 @@ def compare_row(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome
         if not equal and ratio.has(j) and any(t.has(Z**j) or t.has(Z**(j / 2)) for t in sympy.Add.make_args(ratio)):
             note_diff += " The printed prefactor is not z^(-j/2) (a power of z with exponent in j remains)."
         return Outcome("confirmed" if equal else "erratum", show(value), derived_text, sympy.latex(value),
-                       None, (f"{info}." if equal else note_diff) + (f" Transcriber: {claim.note}" if claim.note else ""))
+                       None, f"{info}." if equal else note_diff)
     s = row["symbol"]
     equal = same(value, s)
     try:
@@ -394,8 +394,10 @@ def compare_lemma(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outco
     agree = criterion == refined
     note = (f"Example {scheme.key} (arity {scheme.arity}, symbol {show(a)}): generation degree {generation}, the "
             f"lemma's algebraic test gives degree {criterion} (order {order}), direct one-step refinement of x^e "
-            f"w.r.t. the shift tau = {tau} gives {refined}{extra}. A cited theorem: shown on examples, not proved.")
-    if claim.note:
-        note += f" Transcriber: {claim.note}"
-    verdict = "supported" if agree and claim.published["holds"] else "refuted" if not agree else "open"
-    return Outcome(verdict, "holds", f"test {criterion}, refinement {refined}", None, None, note)
+            f"w.r.t. the shift tau = {tau} gives {refined}{extra}."
+            + (" A cited theorem: shown on examples, not proved." if claim.origin == "cited" else ""))
+    # the cited lemma (a general statement) is supported by its instances; an example is one instance
+    verdict = ("supported" if claim.origin == "cited" else "confirmed") if agree and claim.published["holds"] \
+        else "refuted" if not agree else "open"
+    return Outcome(verdict, "holds", f"test {criterion}, refinement {refined}", None, None, note,
+                   {"counterexample": f"the example {scheme.key}"} if verdict == "refuted" else {})
