@@ -28,7 +28,7 @@ from .kinds import proof, pseudo_spline, row_smoothness, symbol
 from .kinds import construction, difference, method, reach
 from .outcome import VERDICTS, Outcome
 from .progress import Progress
-from .transcription import Claim, SchemeEntry, Transcription, TranscriptionError, load
+from .transcription import MULTI_SCHEME, ORIGINS, Claim, SchemeEntry, Transcription, TranscriptionError, load
 
 FORMAT = "subdivcheck-certificate/1"
 Compare = Callable[[Claim, SchemeEntry, dict], Outcome]
@@ -91,16 +91,30 @@ def load_certificate(path: Path, claim: Claim, scheme: SchemeEntry) -> dict:
     return data
 
 
-def check_claim(claim: Claim, scheme: SchemeEntry, proofs: Path) -> dict:
-    """One claim's verdict entry.
+def counterexample(claim: Claim, outcome: Outcome, certificate: dict) -> object:
+    """The certified counterexample a ``refuted`` verdict rests on: the kind's ``counterexample``
+    field, or for continuity certificates (kinds/smoothness.py) a refuted cell or a failed division."""
+    if outcome.extra.get("counterexample"):
+        return outcome.extra["counterexample"]
+    if claim.kind == "continuity":
+        cells = [c for r in certificate.get("refutations", []) for c in r.get("cells", []) if c.get("refuted")]
+        return cells or (certificate.get("divisible") is False)
+    return None
+
+
+def check_claim(claim: Claim, scheme: SchemeEntry | dict[str, SchemeEntry], proofs: Path) -> dict:
+    """One claim's verdict entry (``scheme``: the listed schemes for a kind in MULTI_SCHEME).
 
     A certificate that fails a check (CertificateError, or an expression that does not parse) does
     not verify; any other exception while checking (KeyError, TypeError, IndexError, an error
     inside sympy, ...) is a checker defect: the certificate was malformed in a way no check names,
-    or the checker has a bug. Both stop the run; the message says which it was."""
+    or the checker has a bug. Both stop the run; the message says which it was. Verdict rules beyond
+    the kinds (checks/FORMAT.md, "Origins and verdicts"): an ``erratum`` needs the transcriber's
+    ``source`` and ``severity``, a ``refuted`` a certified counterexample."""
     path = certificate_path(proofs, claim.id)
     try:
-        outcome = COMPARE[claim.kind](claim, scheme, load_certificate(path, claim, scheme))
+        certificate = load_certificate(path, claim, None if claim.kind in MULTI_SCHEME else scheme)
+        outcome = COMPARE[claim.kind](claim, scheme, certificate)
     except (TranscriptionError, CheckError):
         raise
     except (CertificateError, ParseError) as error:
@@ -108,13 +122,26 @@ def check_claim(claim: Claim, scheme: SchemeEntry, proofs: Path) -> dict:
     except Exception as error:  # noqa: BLE001 (every other exception is a defect, named as such)
         raise CheckError(f"{path}: checker defect while checking {claim.id}: "
                          f"{type(error).__name__}: {error}") from None
-    certificate = path.as_posix()
     assert outcome.verdict in VERDICTS
+    if outcome.verdict == "erratum" and not (claim.source and claim.severity):
+        raise CheckError(f"{claim.id}: verdict erratum, but the transcription gives no 'source' and 'severity'")
+    if outcome.verdict == "refuted" and not counterexample(claim, outcome, certificate):
+        raise CheckError(f"{claim.id}: verdict refuted without a counterexample in {path}")
+    judgement = {"source": claim.source, "severity": claim.severity} if outcome.verdict == "erratum" else {}
+    # kinds that still append the transcriber's note to their own (smoothness, point_smoothness)
+    note = outcome.note.removesuffix(f" Transcriber: {claim.note}") if claim.note else outcome.note
     return {"id": claim.id, "paper": claim.paper, "location": claim.location, "statement": claim.statement,
-            "kind": claim.kind, "printed": claim.printed, "verdict": outcome.verdict,
+            "kind": claim.kind, "origin": claim.origin, "printed": claim.printed, "verdict": outcome.verdict,
             "published": outcome.published, "derived": outcome.derived,
             "published_tex": outcome.published_tex, "derived_tex": outcome.derived_tex,
-            "certificate": certificate, "note": outcome.note, **outcome.extra}
+            "certificate": path.as_posix(), "note": note, "transcriber_note": claim.note, **judgement,
+            **outcome.extra}
+
+
+def _schemes_of(claim: Claim, schemes: dict[str, SchemeEntry]) -> SchemeEntry | dict[str, SchemeEntry] | None:
+    if claim.kind in MULTI_SCHEME:
+        return {key: schemes[key] for key in claim.options["schemes"]}
+    return schemes.get(claim.scheme)
 
 
 _LOADED: dict[str, Transcription] = {}
@@ -124,7 +151,7 @@ def _check_in_worker(path: str, claim_id: str, proofs: Path) -> dict:
     """One claim, in a worker process that loads (once) the transcription it belongs to."""
     transcription = _LOADED.get(path) or _LOADED.setdefault(path, load(Path(path)))
     claim = next(c for c in transcription.claims if c.id == claim_id)
-    return check_claim(claim, transcription.schemes.get(claim.scheme), proofs)
+    return check_claim(claim, _schemes_of(claim, transcription.schemes), proofs)
 
 
 def run(papers: Path, proofs: Path, only: set[str] | None = None, jobs: int = 1,
@@ -156,19 +183,22 @@ def run(papers: Path, proofs: Path, only: set[str] | None = None, jobs: int = 1,
                 raise
     else:
         for t, claim in tasks:
-            claims.append(check_claim(claim, t.schemes.get(claim.scheme), proofs))
+            claims.append(check_claim(claim, _schemes_of(claim, t.schemes), proofs))
             progress.done(claim.paper)
     progress.close()
     claims.sort(key=lambda c: c["id"])
     summary = {t.paper["id"]: {v: 0 for v in VERDICTS} for t in transcriptions}
-    for (paper, verdict), count in Counter((c["paper"], c["verdict"]) for c in claims).items():
+    for (paper, verdict), count in Counter((c["paper"], c["verdict"]) for c in claims if c["origin"] == "printed").items():
         summary[paper][verdict] = count
+    by_origin = {t.paper["id"]: {o: {v: 0 for v in VERDICTS} for o in ORIGINS} for t in transcriptions}
+    for (paper, origin, verdict), count in Counter((c["paper"], c["origin"], c["verdict"]) for c in claims).items():
+        by_origin[paper][origin][verdict] = count
     return {"format": "subdivcheck-verdicts/1", "complete": only is None,
             "papers": [{k: t.paper.get(k, "") for k in ("id", "title_en", "title_zh", "authors", "venue")}
                        for t in transcriptions],
             "environment": {"python": platform.python_version(), "python-flint": flint.__version__,
                             "sympy": sympy.__version__},
-            "summary": summary, "claims": claims}
+            "summary": summary, "summary_by_origin": by_origin, "claims": claims}
 
 
 def write_atomically(path: Path, text: str) -> None:
@@ -205,8 +235,11 @@ def main(argv: list[str] | None = None) -> int:
     write_atomically(out, json.dumps(result, sort_keys=True, indent=1, ensure_ascii=False) + "\n")
     counts = ", ".join(f"{paper}: " + ", ".join(f"{n} {v}" for v, n in s.items() if n)
                        for paper, s in result["summary"].items())
+    others = sum(n for p in result["summary_by_origin"].values() for o, s in p.items() if o != "printed"
+                 for n in s.values())
     scope = "" if result["complete"] else " (partial: --only)"
-    print(f"check: {len(result['claims'])} claims verified ({counts}) -> {out}{scope}")
+    print(f"check: {len(result['claims'])} claims verified (printed: {counts}; {others} of other origins) "
+          f"-> {out}{scope}")
     return 0
 
 
