@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import importlib.util
 import json
+import os
 import shutil
 import sys
 from pathlib import Path
@@ -13,6 +14,9 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "checks"))
+# the Makefile's reproducible-build settings, so that pytest run by hand builds the same bytes
+os.environ.setdefault("SOURCE_DATE_EPOCH", "946684800")
+os.environ.setdefault("FORCE_SOURCE_DATE", "1")
 
 from subdivcheck import verdicts  # noqa: E402
 
