@@ -140,7 +140,7 @@ def _continuity_class(scheme: SchemeEntry, certificate: dict, n: int) -> dict[st
             reasons.append(f"C^{below} because the Hoelder exponent exceeds {below}")
             smooth = below
         high = Fraction(smoothness.ceil4(result["holder"][1]))
-        above = high.numerator // high.denominator + 1  # the smallest integer k > high
+        above = max(0, high.numerator // high.denominator + 1)  # the smallest k >= 0 above high
         if shifts is not None and (not_smooth is None or above < not_smooth):
             reasons.append(f"not C^{above} because the Hoelder exponent is below {above} ({shifts})")
             not_smooth = above
@@ -157,8 +157,10 @@ def _range(scheme: SchemeEntry, entry: dict) -> dict:
     refuted = smoothness.refuted_union([(lo, hi) for lo, hi, _, _ in facts["refuted"]])
     if facts["difference"] is None:
         refuted = [(None, None)]
+    necessary = facts["level"] == 0 or stable_shifts(scheme) is not None
     return {"level": facts["level"], "holds": parts, "fails": refuted,
-            "text": smoothness.derived_text(facts, parts, scheme.parameter)}
+            "text": smoothness.derived_text(facts, parts, scheme.parameter),
+            "truth": smoothness.truth(facts, parts, scheme.parameter, necessary)}
 
 
 def algebraic_json(value: Algebraic | None) -> Any:
@@ -176,9 +178,9 @@ def answers(facts: dict) -> dict[str, Any]:
     low = min(facts["mask"])
     result: dict[str, Any] = {
         "arity": facts["arity"], "parameter": facts["parameter"],
-        "mask": [str(facts["mask"].get(i, 0)) for i in range(low, max(facts["mask"]) + 1)], "mask_low": low,
+        "mask": [_grammar(facts["mask"].get(i, 0)) for i in range(low, max(facts["mask"]) + 1)], "mask_low": low,
         "sum_rules": facts["sum_rules"], "generation_degree": facts["generation_degree"],
-        "reproduction_degree": facts["reproduction_degree"], "tau": str(facts["tau"]),
+        "reproduction_degree": facts["reproduction_degree"], "tau": _grammar(facts["tau"]),
         "huang_criterion_k": facts["huang_criterion_k"],
         "smooth_k": facts["smooth_k"], "not_smooth_k": facts["not_smooth_k"],
         "holder_lower": None, "holder_upper": None,
@@ -199,11 +201,17 @@ def answers(facts: dict) -> dict[str, Any]:
             else [_criterion_part(p) for p in facts["huang_sets"][r["level"]]],
             "holds": [[str(a), str(b)] for a, b in r["holds"]],
             "fails": [[algebraic_json(lo), algebraic_json(hi)] for lo, hi in r["fails"]],
+            "truth": r["truth"],
         } for r in facts["ranges"]]
     else:
         result["convergent"] = facts["convergent"]
         result["reason"] = facts["class_reason"]
     return result
+
+
+def _grammar(value: Any) -> str:
+    """An exact value in the input grammar (``t^2``, not Python's ``t**2``)."""
+    return str(value).replace("**", "^")
 
 
 def _exact_exponent(radius: tuple[sympy.Rational, int], arity: int) -> str | None:

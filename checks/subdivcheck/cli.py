@@ -121,8 +121,15 @@ def summary(a: dict[str, Any]) -> str:
     for r in a.get("ranges", []):
         holds = " U ".join(f"[{lo}, {hi}]" for lo, hi in r["holds"]) or "nowhere"
         fails = " U ".join(f"({_end(lo, '-oo')}, {_end(hi, 'oo')})" for lo, hi in r["fails"]) or "nowhere"
-        lines.append(f"C^{r['k']}: certified on {holds}; certified false on {fails}")
+        undecided = " U ".join(_interval(i) for i in r["truth"]["undecided"]) or "nowhere"
+        lines.append(f"C^{r['k']}: certified on {holds}; certified false on {fails}; undecided on {undecided}")
     return "\n".join(lines)
+
+
+def _interval(i: dict) -> str:
+    """An interval of an exact set, with decimal ends."""
+    return (("[" if i["lo"]["closed"] else "(") + i["lo"]["decimal"] + ", " + i["hi"]["decimal"]
+            + ("]" if i["hi"]["closed"] else ")"))
 
 
 def _end(value: Any, infinite: str) -> str:

@@ -5,10 +5,11 @@
   max(ceil(be/(a-1)) - 1, floor(al/(a-1)))]`` for ``q`` supported on ``[al, be]``: there the largest
   max-column-sum of the products of length ``L`` is ``||S_q^L||_inf``, so ``JSR({T_e}) < 1`` is
   contractivity of ``S_q`` (Dyn 2002, Thms 2.3-2.5; for arity ``a``, Hassan et al. 2002).
-- Upper bound: integer vertices ``V`` spanning ``R^n``; for every ``e``, every Bernstein coefficient
-  ``B_k`` of ``T_e(t)`` on ``[lo, hi]`` and every vertex ``v_i``, the exact solution of
-  ``V_S c = B_k v_i`` on the listed ``n`` vertices has ``sum |c| < 1``: then ``T_e(t) absconv(V) subset
-  gamma absconv(V)`` for all ``t`` in ``[lo, hi]`` and ``JSR <= gamma < 1``.
+- Upper bound (``polytope``): integer vertices ``V`` spanning ``R^n``; for every ``e``, every Bernstein
+  coefficient ``B_k`` of ``T_e(t)`` on ``[lo, hi]`` (for ``T_e`` affine: the matrices at the two ends)
+  and every vertex ``v_i``, the exact solution of ``V_S c = B_k v_i`` on the listed ``n`` vertices has
+  ``sum |c| < 1``: then ``T_e(t) absconv(V) subset gamma absconv(V)`` for all ``t`` in ``[lo, hi]``
+  and ``JSR <= gamma < 1``.
 - Lower bound: ``rho(T_w) >= 1`` by Schur-Cohn on ``det(x I - T_w)``, and on whole cells between
   the real roots of the crossing polynomials ``f(1)``, ``f(-1)``, ``Res_x(f, x^n f(1/x))`` of its factors.
 """
@@ -23,6 +24,7 @@ import sympy
 from . import exact
 from .exact import CertificateError, fq
 from .kinds.factorization import sigma
+from .polytope import verify_polytope_norm
 from .kinds.structure import symbol
 
 Z = sympy.Symbol("z")
@@ -118,46 +120,13 @@ def bernstein(d: Difference, e: int, lo: flint.fmpq, hi: flint.fmpq) -> list[fli
     return result
 
 
-def _ints(text: str, where: str) -> list[int]:
-    try:
-        return [int(x) for x in text.split()]
-    except (AttributeError, ValueError):
-        raise CertificateError(f"{where}: malformed integer list {text!r}") from None
-
-
 def verify_piece(d: Difference, piece: dict) -> tuple[flint.fmpq, flint.fmpq, flint.fmpq]:
-    """Re-verify one polytope piece; returns ``(lo, hi, gamma)`` with ``JSR <= gamma < 1`` on it."""
+    """Re-verify one polytope piece (``polytope.verify_polytope_norm`` on the Bernstein coefficients of
+    every ``T_e`` on the interval); returns ``(lo, hi, gamma)`` with ``JSR <= gamma < 1`` on it."""
     lo, hi = (fq(exact.q(x)) for x in piece["interval"])
     require(lo <= hi, f"piece [{lo}, {hi}] is empty")
-    n = d.size
-    vertices = [_ints(v, "vertex") for v in piece["vertices"]]
-    require(vertices and all(len(v) == n for v in vertices), f"vertices must have {n} coordinates")
-    m = len(vertices)
-    v = flint.fmpq_mat(n, m, [vertices[j][i] for i in range(n) for j in range(m)])
-    require(v.rank() == n, "the vertices do not span R^n")
-    inverses: dict[tuple[int, ...], flint.fmpq_mat] = {}
-    gamma = flint.fmpq(0)
-    require(len(piece["bases"]) == d.arity, "one list of bases per transition matrix")
-    for e, per_e in enumerate(piece["bases"]):
-        coefficients = bernstein(d, e, lo, hi)
-        require(len(per_e) == len(coefficients), "one list of bases per Bernstein coefficient")
-        for b, text in zip(coefficients, per_e):
-            groups = str(text).split(",")
-            require(len(groups) == m, "one basis per vertex")
-            images = b * v
-            for i, group in enumerate(groups):
-                basis = tuple(_ints(group, "basis"))
-                require(len(basis) == n and all(0 <= j < m for j in basis), f"basis {basis} is malformed")
-                if basis not in inverses:
-                    sub = flint.fmpq_mat(n, n, [vertices[j][r] for r in range(n) for j in basis])
-                    require(sub.rank() == n, f"basis {basis} is singular")
-                    inverses[basis] = sub.inv()
-                x = flint.fmpq_mat(n, 1, [images[r, i] for r in range(n)])
-                c = inverses[basis] * x
-                total = sum((abs(c[r, 0]) for r in range(n)), flint.fmpq(0))
-                require(total < 1, f"on [{lo}, {hi}]: T_{e} maps vertex {i} to norm {total} >= 1")
-                gamma = max(gamma, total)
-    require(fq(exact.q(piece["gamma"])) == gamma, f"gamma on [{lo}, {hi}] is {gamma}, not {piece['gamma']}")
+    matrices = [bernstein(d, e, lo, hi) for e in range(d.arity)]
+    gamma = verify_polytope_norm(matrices, piece["vertices"], piece["bases"], piece["gamma"], f"on [{lo}, {hi}]")
     return lo, hi, gamma
 
 

@@ -104,6 +104,21 @@ def test_non_convergent_scheme_is_an_answer():
     assert "not convergent" in result.stdout
 
 
+def test_non_convergent_scheme_has_class_zero_and_a_negative_exponent():
+    """Arity 3, mask -6, 2/7, 1, 7, 5/7: T_1 of q_0 has an eigenvalue of modulus > 1, so the scheme
+    diverges; it is not C^0 (never 'C^-1'), and its Hoelder exponent is negative."""
+    a = analyze(3, "-6,2/7,1,7,5/7")
+    assert (a["convergent"], a["not_smooth_k"], a["smooth_k"]) == (False, 0, None)
+    assert Fraction(a["holder_upper"]) < 0
+
+
+def test_expressions_are_echoed_in_the_input_grammar():
+    result = run("analyze", "--arity", "2", "--param", "t", "--mask", "-t^2,0,1/2+t^2,1,1/2+t^2,0,-t^2",
+                 "--max-level", "0")
+    assert result.returncode == 0, result.stderr
+    assert "-t^2" in result.stdout and "**" not in result.stdout
+
+
 def test_four_point_family_ranges(tmp_path):
     certificate = tmp_path / "four_point.json"
     a = analyze(2, "-t,0,1/2+t,1,1/2+t,0,-t", "--param", "t", "--certificate", str(certificate))
@@ -111,6 +126,9 @@ def test_four_point_family_ranges(tmp_path):
     ends = [e for pair in c1["fails"] for e in pair if e is not None]
     assert any(e["polynomial"] == ["-1/32", "1/8", "0", "1"] for e in ends)  # theta^3 + theta/8 - 1/32
     assert any(Fraction(lo) <= Fraction(1, 10) and Fraction(19, 100) <= Fraction(hi) for lo, hi in c1["holds"])
+    truth = c1["truth"]  # the exact sets, as in verdicts.json: C^1 fails from theta* on
+    assert truth["level"] == 1 and truth["fails"][-1]["lo"]["exact"].startswith("root of 32*t^3 + 4*t - 1 in [")
+    assert [i["lo"]["exact"] for i in truth["holds"]] == [lo for lo, _ in c1["holds"]]
     checked = run("check", str(certificate), "--json")
     assert checked.returncode == 0 and json.loads(checked.stdout) == a
 

@@ -99,12 +99,37 @@ def test_textbook_smoothness(textbook, scheme, level):
 def test_four_point_verdicts(workspace):
     assert workspace.check(C + "thm3.1", C + "thm3.2") == 0
     v = workspace.verdicts()
-    assert v[C + "thm3.1"]["verdict"] == "supported"
-    assert "99." in v[C + "thm3.1"]["note"]
+    assert v[C + "thm3.1"]["verdict"] == "open"  # certified up to near +-1/2, the ends left undecided
     assert "exactly 2" in v[C + "thm3.1"]["note"]  # Hoelder exponent at theta = 1/16
     thm32 = v[C + "thm3.2"]
     assert thm32["verdict"] == "refuted"
     assert "0.19272925 (root of 32*theta**3 + 4*theta - 1)" in thm32["note"]
+
+
+def _ends(truth: dict, key: str) -> list[tuple[str, bool, str, bool]]:
+    return [(i["lo"]["exact"], i["lo"]["closed"], i["hi"]["exact"], i["hi"]["closed"]) for i in truth[key]]
+
+
+def test_four_point_exact_sets(workspace):
+    """C^0 fails exactly for |theta| >= 1/2 (Dyn, Gregory and Levin 1987), C^1 for theta <= 0 and for
+    theta >= theta*, the real root of 32 theta^3 + 4 theta - 1 (Hechler, Moessner and Reif 2009); what
+    is neither certified to hold nor to fail is undecided, and the three sets tile the line."""
+    assert workspace.check(C + "thm3.1", C + "thm3.2") == 0
+    v = workspace.verdicts()
+    c0, c1 = v[C + "thm3.1"]["truth"], v[C + "thm3.2"]["truth"]
+    assert (c0["level"], c0["parameter"], c1["level"]) == (0, "theta", 1)
+    assert _ends(c0, "fails") == [("-oo", False, "-1/2", True), ("1/2", True, "oo", False)]
+    fails = _ends(c1, "fails")
+    assert fails[0] == ("-oo", False, "0", True)
+    assert fails[1][0].startswith("root of 32*theta^3 + 4*theta - 1 in [") and fails[1][1:] == (True, "oo", False)
+    assert c1["fails"][1]["lo"]["decimal"].startswith("0.192729")
+    for truth in (c0, c1):
+        intervals = sorted((i for key in ("holds", "fails", "undecided") for i in truth[key]),
+                           key=lambda i: float(i["lo"]["decimal"]))
+        for left, right in zip(intervals, intervals[1:]):  # consecutive, sharing an end closed on one side
+            assert left["hi"]["exact"] == right["lo"]["exact"] and left["hi"]["closed"] != right["lo"]["closed"]
+        assert all(i["lo"]["closed"] and i["hi"]["closed"] for i in truth["holds"])
+        assert all(not i["lo"]["closed"] and not i["hi"]["closed"] for i in truth["undecided"])
 
 
 def _first_refutation(d: dict) -> dict:
@@ -118,10 +143,10 @@ def _bump_piece_gamma(d: dict) -> None:
 
 
 def _shift_vertex(d: dict) -> None:
+    """Vertex 0 of the first piece moved far out along itself: its image, a combination of the
+    others, is then far outside the polytope (or the polytope degenerates)."""
     piece = d["pieces"][0]
-    coordinates = piece["vertices"][0].split()
-    coordinates[0] = str(int(coordinates[0]) * 3 + 7)
-    piece["vertices"][0] = " ".join(coordinates)
+    piece["vertices"][0] = " ".join(str(int(x) * 1000) for x in piece["vertices"][0].split())
 
 
 CORRUPTIONS = {
@@ -187,12 +212,14 @@ S32 = 'statement = "For 0 < theta < 1/4 the four-point scheme is C^1 for every i
 
 
 @pytest.mark.parametrize("claim,old,new,verdict", [
-    ("thm3.2", S32 + '{ set = "(0, 1/4)" }', S32 + '{ set = "(0, 1/8)" }', "supported"),
-    ("thm3.2", S32 + '{ set = "(0, 1/4)" }', S32 + '{ set = "(0, 3/16)" }', "supported"),
+    ("thm3.2", S32 + '{ set = "(0, 1/4)" }', S32 + '{ set = "(0, 1/8)" }', "open"),
+    ("thm3.2", S32 + '{ set = "(0, 1/4)" }', S32 + '{ set = "(1/100, 3/16)" }', "confirmed"),
+    ("thm3.2", S32 + '{ set = "(0, 1/4)" }', S32 + '{ set = "[1/100, 3/16]" }', "confirmed"),
     ("thm3.2", S32 + '{ set = "(0, 1/4)" }', S32 + '{ set = "(-1/8, 1/8)" }', "refuted"),
     ("thm3.1", S31 + '{ set = "(-1/2, 1/2)" }', S31 + '{ set = "(-1/2, 3/5)" }', "refuted"),
     ("thm3.1", S31 + '{ set = "(-1/2, 1/2)" }', S31 + '{ set = "(-1/2, 1/2) U (2, 3)" }', "refuted"),
-    ("thm3.1", S31 + '{ set = "(-1/2, 1/2)" }', S31 + '{ set = "(-1/4, 1/4)" }', "supported"),
+    ("thm3.1", S31 + '{ set = "(-1/2, 1/2)" }', S31 + '{ set = "(-1/4, 1/4)" }', "confirmed"),
+    ("thm3.1", S31 + '{ set = "(-1/2, 1/2)" }', S31 + '{ set = "(-1/4, 1/2)" }', "open"),
 ])
 def test_published_range_changes_verdict(workspace, claim, old, new, verdict):
     workspace.edit_transcription(old, new)
@@ -241,3 +268,57 @@ def test_row_convergence_boundaries(workspace):
     assert len(ends) == 2
     for end in ends:
         assert sympy.Poly(sympy.sympify(end.replace("**", "^")), a).monic() in polynomials
+    truth = v["truth"]  # the one slice's exact C^0 set: it fails from the same two roots outwards
+    assert truth == v["slice_truths"][0]["levels"][0] and truth["level"] == 0
+    fails = truth["fails"]
+    assert [fails[0]["lo"]["exact"], fails[1]["hi"]["exact"]] == ["-oo", "oo"]
+    for end in (fails[0]["hi"], fails[1]["lo"]):
+        text = re.fullmatch(r"root of (.+) in \[.+\]", end["exact"]).group(1)
+        assert end["closed"] and sympy.Poly(sympy.sympify(text), a).monic() in polynomials
+
+
+def _candidate(d: dict) -> dict:
+    return next(c for r in d["refutations"] for c in r["candidates"] if len(c["poly"]) > 2)
+
+
+def _swap_basis(d: dict) -> None:
+    piece = d["pieces"][0]
+    groups = piece["bases"][0][1].split(",")
+    indices = groups[0].split()
+    indices[0] = indices[1]  # a repeated index: no basis
+    groups[0] = " ".join(indices)
+    piece["bases"][0][1] = ",".join(groups)
+
+
+WHICH_CHECK = {  # corruption -> the message of the check that must catch it
+    "vertex": (C + "thm3.1", _shift_vertex, r"T_\d maps vertex \d+ to norm|gamma on|do not span"),
+    "end coefficient basis": (C + "thm3.1", _swap_basis, r"basis \(.*\) is singular"),
+    "gamma": (C + "thm3.1", _bump_piece_gamma, r"gamma on \[.*\] is .*, not "),
+    "piece stretched past the boundary": (C + "thm3.2", lambda d: d["pieces"][-1]["interval"].__setitem__(1, "1/4"),
+                                          r"on \[.*, 1/4\]: T_\d maps vertex \d+ to norm"),
+    "union claimed larger": (C + "thm3.1", lambda d: d["certified"][0].__setitem__(1, "1/2"),
+                             "the certified union differs"),
+    "minimal polynomial": (C + "thm3.2", lambda d: _candidate(d)["poly"].__setitem__(0, "-7"),
+                           "algebraic number: .*(not irreducible|is not a root|does not isolate)"),
+    "isolating interval": (C + "thm3.2", lambda d: _candidate(d)["interval"].__setitem__(1, "1"),
+                           "does not isolate one root|not sorted with disjoint intervals"),
+}
+
+
+@pytest.mark.parametrize("name", sorted(WHICH_CHECK))
+def test_the_right_check_catches_a_corrupt_cover(workspace, capsys, name):
+    claim_id, change, message = WHICH_CHECK[name]
+    workspace.edit_certificate(claim_id, change)
+    assert workspace.check(claim_id) == 1
+    assert re.search(message, capsys.readouterr().err), name
+
+
+def test_exact_sets_follow_the_published_range(workspace):
+    """The published range only moves the verdict; the exact sets stay those of the certificate."""
+    assert workspace.check(C + "thm3.2") == 0
+    before = workspace.verdicts()[C + "thm3.2"]
+    workspace.edit_transcription(S32 + '{ set = "(0, 1/4)" }', S32 + '{ set = "(1/100, 3/16)" }')
+    assert workspace.check(C + "thm3.2") == 0
+    after = workspace.verdicts()[C + "thm3.2"]
+    assert (before["verdict"], after["verdict"]) == ("refuted", "confirmed")
+    assert before["truth"] == after["truth"]

@@ -90,7 +90,7 @@ def verify(ds: DifferenceScheme, lo: Any, hi: Any, vertices: list[list[int]],
             images = b * v
             for i in range(m):
                 x = images.column(i)
-                basis = bases[e][k][i] if bases else None
+                basis = bases[e][k][i] if bases and len(bases[e]) == degree + 1 else None
                 value = _solve(v, inverses, basis, x) if basis else None
                 if value is None or value >= 1:
                     _, support = jsr.minimal_norm(floats, np.array(x, dtype=float) / SCALE)
@@ -137,13 +137,14 @@ def build_polytope(family: FloatFamily, t: float, max_length: int, max_vertices:
     return jsr.invariant_polytope(mats, mu, jsr.leading_vectors(mats, word), max_vertices)
 
 
-def certify(ds: DifferenceScheme, family: FloatFamily, lo: Any, hi: Any, polytope: jsr.Polytope) -> Piece | None:
-    vertices = rational_vertices(polytope.vertices)
-    result = verify(ds, lo, hi, vertices, None)
+def certify(ds: DifferenceScheme, lo: Any, hi: Any, vertices: list[list[int]],
+            bases: list | None = None) -> Piece | None:
+    """The exact check of ``verify`` as a ``Piece`` (``bases``: suggested, completed where they fail)."""
+    result = verify(ds, lo, hi, vertices, bases)
     if result is None:
         return None
-    gamma, bases = result
-    return Piece(lo, hi, vertices, bases, gamma)
+    gamma, chosen = result
+    return Piece(lo, hi, vertices, chosen, gamma)
 
 
 def allowed_halfwidth(family: FloatFamily, t: float, polytope: jsr.Polytope) -> float:
@@ -151,3 +152,70 @@ def allowed_halfwidth(family: FloatFamily, t: float, polytope: jsr.Polytope) -> 
     polytope norm of ``dT_e/dt`` (a first-order estimate; the exact check decides)."""
     slope = jsr.polytope_norm_of(polytope.vertices, family.derivative(t))
     return (1 - polytope.mu) / max(slope, 1e-12) * 0.8
+
+
+def _reach(c0: np.ndarray, d: np.ndarray, target: float) -> float:
+    """The largest ``s >= 0`` with ``sum |c0 + s d| <= target`` (a convex piecewise-linear function
+    of ``s``, ``<= target`` at ``0``); ``inf`` when it never exceeds it."""
+    breaks = sorted({float(-a / b) for a, b in zip(c0, d) if b != 0 and -a / b > 0}) + [np.inf]
+    s, g = 0.0, float(np.abs(c0).sum())
+    for p in breaks:
+        middle = s + 1.0 if p == np.inf else (s + p) / 2
+        slope = float(np.sum(np.sign(c0 + middle * d) * d))
+        if slope > 0 and s + (target - g) / slope <= p:
+            return s + (target - g) / slope
+        if p == np.inf:
+            return np.inf
+        s, g = p, float(np.abs(c0 + p * d).sum())
+    return np.inf
+
+
+def _reaches(family: FloatFamily, t: float, vertices: np.ndarray, sign: int,
+             target: float) -> tuple[float, list[list[list[int]]]] | None:
+    """How far from ``t`` towards ``sign`` (``+1``/``-1``) every ``T_e(s) v_i`` keeps ``sum |c| <= target``
+    in the bases optimal at ``t`` (``T_e`` affine), and those bases ``[e][i]``."""
+    reach, bases = np.inf, []
+    for m, slope in zip(family.at(t), family.derivative(t)):
+        per_e = []
+        for i in range(vertices.shape[1]):
+            x = m @ vertices[:, i]
+            _, basis = jsr.minimal_norm(vertices, x)
+            if basis is None or len(set(basis)) < len(basis):
+                return None
+            try:
+                c0 = np.linalg.solve(vertices[:, basis], x)
+                d = np.linalg.solve(vertices[:, basis], slope @ vertices[:, i])
+            except np.linalg.LinAlgError:
+                return None
+            reach = min(reach, _reach(c0, sign * d, target))
+            per_e.append(basis)
+        bases.append(per_e)
+    return reach, bases
+
+
+def convex_segment(family: FloatFamily, t: float, vertices: list[list[int]], lo: float, hi: float,
+                   steps: int = 2, target: float = 1 - 1e-6) -> tuple[float, float, list] | None:
+    """For an affine family: an interval ``[l, r]`` around ``t`` inside ``[lo, hi]`` on which the polytope
+    norm of every ``T_e`` stays ``<= target``, with the bases ``[e][k][i]`` (``k = 0``: at ``l``, ``1``:
+    at ``r``) that show it. The polytope norm of ``T_e(s)`` is convex in ``s`` (a maximum of norms of
+    affine maps), so the exact check at the two ends certifies the segment (the Bernstein coefficients
+    of degree 1 are the ends). Each side is reached in ``steps`` moves, re-optimizing the bases at the
+    point reached (the norm there is below the target, so the next move goes further)."""
+    v = np.array(vertices, dtype=float).T / SCALE
+    ends, per_end = [], []
+    for sign, bound in ((-1, lo), (1, hi)):
+        x, bases = t, None
+        for _ in range(steps):
+            found = _reaches(family, x, v, sign, target)
+            if found is None:
+                break
+            reach, bases = found
+            x = x + sign * reach
+            if (x - bound) * sign >= 0:
+                x = bound
+                break
+        if bases is None:
+            return None
+        ends.append(x)
+        per_end.append(bases)
+    return ends[0], ends[1], [[per_end[0][e], per_end[1][e]] for e in range(len(per_end[0]))]

@@ -7,7 +7,9 @@ never sees a published range: it scans a window around Huang's level-``k`` crite
 - refutes (``refutation``): for the words of largest spectral radius found at scan points, the exact
   cells of the parameter line where ``rho(T_w) >= 1``; their ends are the sharp boundaries;
 - proves (``contraction``): closed rational intervals, each with a polytope norm in which every
-  ``T_e(t)`` contracts, by adaptive bisection that is refined towards the ends of the true region;
+  ``T_e(t)`` contracts: a piece at the centre of each region where the scan found ``rho < 1``, then a
+  chain of pieces towards each end, each reaching the previous one exactly (for an affine family the
+  polytope norm is convex in ``t``, so a piece is as long as its norm stays below 1 at both ends);
 - reports the Hoelder exponent ``-log_a JSR`` of the un-scaled difference scheme ``m / sigma^n``
   (``n`` the multiplicity of ``sigma_a`` there) at the special parameter values, as an interval.
 Floats choose words, vertices and pieces; every reported fact is verified exactly. All limits are
@@ -35,7 +37,7 @@ class Limits:
     max_words: int = 6  # refuting words
     max_vertices: int = 120
     max_polytopes: int = 260  # polytope constructions per claim
-    min_width: float = 0.0015  # relative to the region: finer sub-intervals are left open
+    min_width: float = 1e-5  # relative to the region: a chain stops at steps finer than this
 
 
 @dataclass
@@ -99,53 +101,111 @@ def _dyadic(x: float, step: float) -> Any:
     return QQ(int(np.round(x * 2**p))) / 2**p
 
 
+def _inward(x: float, step: float, up: bool) -> Any:
+    """A dyadic rational with denominator about ``1/step``, ``>= x`` (``up``) or ``<= x``."""
+    p = max(0, int(np.ceil(-np.log2(max(step, 1e-300)))))
+    return QQ(int(np.ceil(x * 2**p) if up else np.floor(x * 2**p))) / 2**p
+
+
+#: where ``mu`` is placed between ``rho`` (best product) and 1 for the search polytope, first try first
+MU_FRACTIONS = (0.5, 0.8, 0.95)
+
+
+def grow(ds: DifferenceScheme, family: contraction.FloatFamily, c: float, lo: Any, hi: Any,
+         length: int, limits: Limits, cover: Cover, anchor: str | None = None) -> contraction.Piece | None:
+    """One certified piece around ``c`` inside ``[lo, hi]``: a polytope built at ``c``, and the segment
+    on which it still contracts: for an affine family ``contraction.convex_segment`` (the exact check at
+    the two ends decides the whole segment), otherwise (or where a basis at ``c`` is degenerate) a
+    first-order width checked on the Bernstein coefficients. ``anchor`` (``"lo"``/``"hi"``): the piece
+    must reach that end exactly."""
+    mats = family.at(c)
+    rho, word = jsr.best_product(mats, length)
+    if rho >= 1:
+        return None
+    for fraction in MU_FRACTIONS:
+        if cover.polytopes >= limits.max_polytopes:
+            cover.exhausted = True
+            return None
+        cover.polytopes += 1
+        polytope = jsr.invariant_polytope(mats, rho + (1 - rho) * fraction, jsr.leading_vectors(mats, word),
+                                          limits.max_vertices)
+        if polytope is not None:
+            break
+    else:
+        return None
+    vertices = contraction.rational_vertices(polytope.vertices)
+    segment = contraction.convex_segment(family, c, vertices, float(lo), float(hi)) if ds.degree <= 1 else None
+    if segment is not None:
+        tries = [segment]
+    else:  # non-affine, or a degenerate basis at c: the first-order width, checked exactly
+        half = contraction.allowed_halfwidth(family, c, polytope)
+        tries = [(c - half, c + half, None), (c - half / 4, c + half / 4, None)]
+    for left, right, bases in tries:
+        step = max(right - left, 1e-300) / 64
+        a = lo if left <= float(lo) else _inward(left, step, True)
+        b = hi if right >= float(hi) else _inward(right, step, False)
+        if (anchor == "lo" and a != lo) or (anchor == "hi" and b != hi):
+            continue
+        piece = contraction.certify(ds, a, b, vertices, bases) if a < b else None
+        if piece is not None:
+            return piece
+    return None
+
+
+def sweep(ds: DifferenceScheme, family: contraction.FloatFamily, start: Any, end: Any, width: float,
+          min_width: float, length: int, limits: Limits, cover: Cover) -> Any:
+    """Chain pieces from the rational ``start`` towards ``end`` (either side), each reaching exactly the
+    previous one; returns how far the chain got. The step halves where no piece reaches back (towards
+    an end of the true region, where the JSR tends to 1, the pieces shrink), down to ``min_width``."""
+    forward = end > start
+    h, x = width * 0.45, start
+    while x != end and h >= min_width and not cover.exhausted:
+        c = float(x) + (h if forward else -h)
+        if (c >= float(end)) == forward:
+            c = (float(x) + float(end)) / 2
+        lo, hi = (x, end) if forward else (end, x)
+        piece = grow(ds, family, c, lo, hi, length, limits, cover, "lo" if forward else "hi")
+        if piece is None:
+            h /= 2
+            continue
+        cover.pieces.append(piece)
+        reached = piece.hi if forward else piece.lo
+        h, x = 0.45 * float(abs(reached - x)), reached
+    return x
+
+
 def cover_region(ds: DifferenceScheme, family: contraction.FloatFamily, lo: Any, hi: Any,
-                 ends: tuple[bool, bool], min_width: float, length: int, limits: Limits,
-                 cover: Cover) -> None:
-    """Certify closed pieces of ``[lo, hi]``: a polytope at the centre, a piece as wide as its
-    margin allows, the rest recursively. ``ends`` tells which side is an end of the true region
-    (where the JSR tends to 1): only sub-intervals touching one are left open when too narrow."""
-    if hi <= lo or (any(ends) and hi - lo < min_width):
-        return
-    if cover.polytopes >= limits.max_polytopes:
-        cover.exhausted = True
+                 min_width: float, spacing: float, length: int, limits: Limits, cover: Cover) -> None:
+    """Certify ``[lo, hi]`` up to its ends: a piece at the centre, then a chain of pieces to each side
+    (``sweep``); where a chain stalls more than two scan spacings before the end, the same on the rest
+    (a centre piece there, chains back to the stall and on to the end)."""
+    if hi - lo < 2 * min_width or cover.exhausted:
         return
     centre = (lo + hi) / 2
-    c = float(centre)
-    cover.polytopes += 1
-    polytope = contraction.build_polytope(family, c, length, limits.max_vertices)
-    piece = None
-    if polytope is not None:
-        half = contraction.allowed_halfwidth(family, c, polytope)
-        for _ in range(3):
-            if half >= float(hi - lo) / 2:
-                a, b = lo, hi
-            else:
-                a = max(lo, _dyadic(c - half, half / 8))
-                b = min(hi, _dyadic(c + half, half / 8))
-            piece = contraction.certify(ds, family, a, b, polytope) if a < b else None
-            if piece is not None:
-                break
-            half /= 4
+    piece = grow(ds, family, float(centre), lo, hi, length, limits, cover)
     if piece is None:
-        if hi - lo < 2 * min_width:
-            return
-        cover_region(ds, family, lo, centre, (ends[0], True), min_width, length, limits, cover)
-        cover_region(ds, family, centre, hi, (True, ends[1]), min_width, length, limits, cover)
+        if hi - lo >= 4 * spacing:
+            cover_region(ds, family, lo, centre, min_width, spacing, length, limits, cover)
+            cover_region(ds, family, centre, hi, min_width, spacing, length, limits, cover)
         return
     cover.pieces.append(piece)
-    cover_region(ds, family, lo, piece.lo, (ends[0], False), min_width, length, limits, cover)
-    cover_region(ds, family, piece.hi, hi, (False, ends[1]), min_width, length, limits, cover)
+    width = float(piece.hi - piece.lo)
+    reached = sweep(ds, family, piece.lo, lo, width, min_width, length, limits, cover)
+    if float(reached - lo) > 2 * spacing:  # the rest, at most half of [lo, hi]: the recursion ends
+        cover_region(ds, family, lo, reached, min_width, spacing, length, limits, cover)
+    reached = sweep(ds, family, piece.hi, hi, width, min_width, length, limits, cover)
+    if float(hi - reached) > 2 * spacing:
+        cover_region(ds, family, reached, hi, min_width, spacing, length, limits, cover)
 
 
 def prove(ds: DifferenceScheme, family: contraction.FloatFamily, regions: list[tuple[float, float]],
-          limits: Limits, length: int) -> Cover:
+          limits: Limits, length: int, spacing: float) -> Cover:
     cover = Cover()
     for lo, hi in regions:
         width = hi - lo
         step = width / 4096
-        cover_region(ds, family, _dyadic(lo, step), _dyadic(hi, step), (True, True),
-                     limits.min_width * width, length, limits, cover)
+        cover_region(ds, family, _dyadic(lo, step), _dyadic(hi, step), limits.min_width * width, spacing,
+                     length, limits, cover)
     cover.pieces.sort(key=lambda p: (p.lo, p.hi))
     return cover
 
@@ -190,7 +250,7 @@ def holder(scheme: Scheme, value: Any, power: int, limits: Limits) -> dict | Non
                                   ds.index, tuple(t / scale for t in ds.matrices))
         scaled_family = contraction.FloatFamily(scaled)
         polytope = contraction.build_polytope(scaled_family, 0.0, length, limits.max_vertices)
-        piece = None if polytope is None else contraction.certify(scaled, scaled_family, QQ(0), QQ(0), polytope)
+        piece = None if polytope is None else contraction.certify(scaled, QQ(0), QQ(0), contraction.rational_vertices(polytope.vertices))
         if piece is not None:
             return {"value": value, "power": power, "word": word, "charpoly": chi, "radius": radius,
                     "scale": scale, "piece": piece}
@@ -235,7 +295,8 @@ def continuity(scheme: Scheme, level: int, criterion_cells: list[tuple[Any, Any]
     refutations = refute(ds, samples, limits)
     refuted = [i for cells in refutations for i in refuted_intervals(cells)]
     result.update(window=window, refutations=refutations,
-                  cover=prove(ds, family, true_regions(samples, refuted), limits, length))
+                  cover=prove(ds, family, true_regions(samples, refuted), limits, length,
+                              (window[1] - window[0]) / limits.scan_points))
     result["outside"] = [[outside_count(cells.charpoly, s) if r else None
                           for s, r in zip(cells.samples, cells.refuted)] for cells in refutations]
     return result
@@ -307,7 +368,7 @@ def decide_point(ds: DifferenceScheme, value: Any, limits: Limits = Limits()) ->
     if rho > 1 - 1e-9 and not_stable_at(charpoly(ds.matrices, word), value):
         return "refuted", word
     polytope = contraction.build_polytope(family, float(value), length, limits.max_vertices)
-    piece = None if polytope is None else contraction.certify(ds, family, QQ(value), QQ(value), polytope)
+    piece = None if polytope is None else contraction.certify(ds, QQ(value), QQ(value), contraction.rational_vertices(polytope.vertices))
     return ("proved", piece) if piece is not None else ("open", None)
 
 

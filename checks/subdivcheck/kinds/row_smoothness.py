@@ -66,7 +66,7 @@ def compare(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome:
     require([(s_["j"], s_["parameter"]) for s_ in slices] == [(j, p.name) for j, p in expected],
             "the slices are not one per family member and free parameter")
     published = parse_set(str(claim.published["set"]), f"{claim.id}: published.set")
-    refutations, derived = [], []
+    refutations, derived, truths = [], [], []
     for (j, parameter), entry in zip(expected, slices):
         others = [f for f in free if f != parameter]
         require(entry["fixed"] == [o.name for o in others], "the fixed parameters differ")
@@ -80,6 +80,8 @@ def compare(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome:
         require(facts["level"] == level, "a slice decides another level")
         parts = smoothness.merged(facts["pieces"])
         texts = [smoothness.derived_text(facts, parts, parameter.name)]
+        stable = level == 0 or smoothness.stable_shifts(line) is not None
+        levels = [smoothness.truth(facts, parts, parameter.name, stable)]
         classes = entry.get("classes", [])
         require(len(free) == 1 or not classes, "classes are decided for rows with one free parameter only")
         for expected_level, higher in enumerate(classes, start=level + 1):
@@ -89,7 +91,10 @@ def compare(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome:
                 raise CertificateError(f"slice {name}, C^{expected_level}: {error}") from None
             require(more["level"] == expected_level, "the classes must be the levels above, in order")
             texts.append(smoothness.derived_text(more, smoothness.merged(more["pieces"]), parameter.name))
+            levels.append(smoothness.truth(more, smoothness.merged(more["pieces"]), parameter.name,
+                                           smoothness.stable_shifts(line) is not None))
         derived.append(f"{name}: {'; '.join(texts)}")
+        truths.append({"slice": name, "levels": levels})
         for _, lo_node, hi_node, _ in published:
             lo, hi = smoothness.published_end(lo_node), smoothness.published_end(hi_node)
             refutations += [f"{name}: {r}" for r in smoothness.refutations_in(facts, parameter.name, lo, hi)]
@@ -104,4 +109,5 @@ def compare(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome:
                 f"pieces: {derived_text}.")
     if claim.note:
         note = f"{note} Transcriber: {claim.note}"
-    return Outcome(verdict, str(claim.published["set"]), derived_text, _set_tex(published), None, note)
+    extra = {"slice_truths": truths} | ({"truth": truths[0]["levels"][0]} if len(truths) == 1 else {})
+    return Outcome(verdict, str(claim.published["set"]), derived_text, _set_tex(published), None, note, extra)

@@ -9,9 +9,11 @@ masks, where ``phi(n) = delta_n`` makes the shifts independent, and for B-spline
 - *refuted cells*: open cells between the real roots of the crossing polynomials of a product
   ``T_w`` where ``rho(T_w) >= 1`` (the cell ends are where ``rho(T_w)`` reaches 1: sharp boundaries);
 - Hoelder exponents ``-log_a JSR(m / sigma^n)`` at the special values, as intervals.
+The exact sets (``truth``, issue #12): ``holds``, the union of the pieces (closed); ``fails``, the
+union of the refuted cells, closed at finite ends (``rho(T_w)`` is continuous, so it is ``>= 1`` at an
+end too; only where the criterion is necessary, i.e. with stable shifts); ``undecided``, the rest.
 Verdict on a published set: ``refuted`` where it meets a refuted cell (with a rational witness),
-``confirmed`` where the pieces cover it, ``supported`` where they cover >= 98 % of every component's
-length, else ``open``.
+``confirmed`` where it lies in ``holds``, else ``open``.
 """
 from __future__ import annotations
 
@@ -32,7 +34,6 @@ from .factorization import analyse
 from .structure import symbol
 
 X, Z = sympy.Symbol("x"), sympy.Symbol("z")
-SHARE = Fraction(98, 100)  # issue #5: at least 98 % of a true interval's length certified
 
 
 @lru_cache(maxsize=None)
@@ -335,20 +336,6 @@ def merged(pieces: list[tuple]) -> list[tuple[Fraction, Fraction]]:
     return [(a, b) for a, b in result]
 
 
-def covered_length(parts: list[tuple[Fraction, Fraction]], lo: Number, hi: Number) -> Fraction:
-    """A lower bound of ``|union(parts) cap (lo, hi)|`` (``lo``, ``hi`` finite)."""
-    lo_high, hi_low = lo.enclosure(30)[1], hi.enclosure(30)[0]
-    return sum((max(Fraction(0), min(b, hi_low) - max(a, lo_high)) for a, b in parts), Fraction(0))
-
-
-def _covers(parts: list[tuple[Fraction, Fraction]], lo: Number, hi: Number) -> bool:
-    """``[lo, hi]`` inside one merged piece (only for rational ends)."""
-    ends = [n.enclosure(10) for n in (lo, hi)]
-    if any(a != b for a, b in ends):
-        return False
-    return any(p <= ends[0][0] and ends[1][0] <= q for p, q in parts)
-
-
 def refutations_in(facts: dict, name: str, lo: Number | None, hi: Number | None) -> list[str]:
     """Certified counterexamples inside the published component ``(lo, hi)``."""
     k = facts["level"]
@@ -372,6 +359,14 @@ def refutations_in(facts: dict, name: str, lo: Number | None, hi: Number | None)
     return found
 
 
+def inside(parts: list[tuple[Fraction, Fraction]], lo: Number | None, hi: Number | None) -> bool:
+    """Whether the published component with ends ``lo < hi`` lies in one closed part."""
+    if lo is None or hi is None:
+        return False
+    return any(not less(lo, Number(sympy.Rational(a.numerator, a.denominator)))
+               and not less(Number(sympy.Rational(b.numerator, b.denominator)), hi) for a, b in parts)
+
+
 def compare(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome:
     facts = verify(scheme, certificate)
     k, name = facts["level"], scheme.parameter
@@ -379,42 +374,96 @@ def compare(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome:
     stability = stable_shifts(scheme) if k >= 1 else "for C^0 none is needed (Dyn 1992)"
     parts = merged(facts["pieces"])
     derived = derived_text(facts, parts, name)
-    refutations, shares, full = [], [], bool(published)
-    for closed_lo, lo_node, hi_node, closed_hi in published:
+    refutations, full = [], bool(published)
+    for _, lo_node, hi_node, _ in published:
         lo, hi = published_end(lo_node), published_end(hi_node)
         refutations += refutations_in(facts, name, lo, hi)
-        if lo is None or hi is None:
-            shares.append(Fraction(0))
-            full = False
-            continue
-        length = hi.enclosure(30)[1] - lo.enclosure(30)[0]
-        shares.append(covered_length(parts, lo, hi) / length)
-        full = full and closed_lo and closed_hi and _covers(parts, lo, hi)
+        full = full and inside(parts, lo, hi)
     certified = " U ".join(f"[{a}, {b}]" for a, b in parts) or "nothing"
-    share_text = ", ".join(f"{float(x) * 100:.2f} %" for x in shares)
     if refutations and (k == 0 or stability is not None):
         verdict = "refuted"
         note = (f"C^{k} fails: " + "; ".join(refutations) + f" (necessity of the criterion: {stability}). "
-                f"C^{k} is certified (JSR < 1) on {certified}, {share_text} of the published length. "
-                f"Corrected range: {derived}.")
+                f"C^{k} is certified (JSR < 1) on {certified}. Corrected range: {derived}.")
     elif refutations:
         verdict = "open"
         note = ("The exact criterion fails inside the published set (" + "; ".join(refutations) + "), but "
                 "stable shifts of the basic limit function are not certified for this mask.")
     else:
-        verdict = "confirmed" if full else "supported" if shares and min(shares) >= SHARE else "open"
-        note = (f"JSR < 1 certified on {certified} ({len(facts['pieces'])} polytope pieces): {share_text} of "
-                f"the published length; nothing in the published set is refuted. Derived: {derived}.")
+        verdict = "confirmed" if full else "open"
+        note = (f"JSR < 1 certified on {certified} ({len(facts['pieces'])} polytope pieces); nothing in the "
+                f"published set is refuted. Derived: {derived}.")
         if verdict == "open":
-            note += " Less than 98 % of the published length is certified."
-        elif verdict == "supported":
-            note += " Left open: the rest of the published set, at its ends (where the JSR tends to 1)."
+            note += (" The published set is not inside the certified set: the slivers between the pieces "
+                     "and the refuted cells, where the JSR tends to 1, are undecided (no fixed polytope "
+                     "norm is below 1 up to a parameter where the JSR is 1).")
     holder = "; ".join(text for _, text in facts["holder"])
     if holder:
         note += f" Hoelder exponent -log_{scheme.arity} JSR(m/sigma^n) at {name} = {holder}."
     if claim.note:
         note = f"{note} Transcriber: {claim.note}"
-    return Outcome(verdict, str(claim.published["set"]), derived, _set_tex(published), None, note)
+    return Outcome(verdict, str(claim.published["set"]), derived, _set_tex(published), None, note,
+                   {"truth": truth(facts, parts, name, k == 0 or stability is not None)})
+
+
+End = tuple  # (value: Fraction | Algebraic | None, closed: bool); None is -oo at a lower, oo at an upper end
+
+
+def _number(value: Fraction | Algebraic) -> Number:
+    return Number(sympy.Rational(value.numerator, value.denominator)) if isinstance(value, Fraction) else Number(value)
+
+
+def _end_json(end: End, sign: int, name: str) -> dict:
+    """An end as ``{"exact", "decimal", "closed"}`` (checks/FORMAT.md, "Exact smoothness sets")."""
+    value, closed = end
+    if value is None:
+        return {"exact": "oo" if sign > 0 else "-oo", "decimal": "inf" if sign > 0 else "-inf", "closed": False}
+    if isinstance(value, Algebraic) and value.rational is not None:
+        value = _frac(value.rational)
+    if isinstance(value, Fraction):
+        return {"exact": str(value), "decimal": f"{float(value):.10g}", "closed": closed}
+    lo, hi = Number(value).enclosure(16)
+    t = sympy.Symbol(name)
+    poly = sympy.Poly([exact.q(str(c)) for c in reversed(value.poly.coeffs())], t)
+    integer = poly * sympy.ilcm(*[sympy.fraction(c)[1] for c in poly.all_coeffs()])
+    text = sympy.sstr(integer.as_expr(), order="lex").replace("**", "^")
+    return {"exact": f"root of {text} in [{value.lo}, {value.hi}]", "decimal": f"{float((lo + hi) / 2):.10g}",
+            "closed": closed}
+
+
+def truth(facts: dict, parts: list[tuple[Fraction, Fraction]], name: str, necessary: bool) -> dict:
+    """The exact sets of the level: ``holds`` (the pieces), ``fails`` (the refuted cells, closed at finite
+    ends; none where the criterion is not known to be necessary) and ``undecided`` (the complement),
+    each a sorted list of disjoint intervals."""
+    k = facts["level"]
+    holds = [((Fraction(a), True), (Fraction(b), True)) for a, b in parts]
+    if facts["difference"] is None:
+        fails = [((None, False), (None, False))] if necessary else []
+        holds = []
+    else:
+        cells = refuted_union([(lo, hi) for lo, hi, _, _ in facts["refuted"]]) if necessary else []
+        fails = [((lo, lo is not None), (hi, hi is not None)) for lo, hi in cells]
+    known = sorted(holds + fails, key=lambda i: Fraction(-10**30) if i[0][0] is None else
+                   (i[0][0] if isinstance(i[0][0], Fraction) else _frac(i[0][0].lo)))
+    undecided, previous = [], (None, True)  # the upper end of the last known interval
+    for lo, hi in known:
+        if previous[0] is None and not previous[1]:
+            raise CertificateError("a certified interval follows one that is unbounded above")
+        if lo[0] is None:
+            require(previous == (None, True), "two certified intervals unbounded below")
+        elif previous[0] is None:
+            undecided.append(((None, False), (lo[0], not lo[1])))
+        else:
+            a, b = _number(previous[0]), _number(lo[0])
+            require(less(a, b) or (not less(b, a) and not (previous[1] and lo[1])),
+                    f"C^{k} is certified to hold and to fail at the same parameter values")
+            if less(a, b):
+                undecided.append(((previous[0], not previous[1]), (lo[0], not lo[1])))
+        previous = hi
+    if previous[0] is not None or previous[1]:
+        undecided.append(((previous[0], not previous[1]), (None, False)))
+    return {"level": k, "parameter": name,
+            **{key: [{"lo": _end_json(lo, -1, name), "hi": _end_json(hi, 1, name)} for lo, hi in intervals]
+               for key, intervals in (("holds", holds), ("fails", fails), ("undecided", undecided))}}
 
 
 def _approx(value: Algebraic | None, sign: int, name: str = "t") -> str:

@@ -1,0 +1,67 @@
+"""Polytope norms, re-verified exactly (python-flint): the upper bound of every joint-spectral-radius
+certificate, for any finite set of matrices (the transition matrices at the ends of a parameter
+segment, at the corners of a parameter box, at one point).
+
+With integer vertices ``v_1..v_m`` spanning ``R^n`` and ``P = absconv(v_i)``: if every ``M v_i`` is
+``V_S c`` on ``n`` listed vertices ``S`` with ``sum |c| < 1``, then ``M P subset gamma P`` with ``gamma``
+the largest such sum. Where the matrices of a family ``T_e(t)`` are convex combinations of the checked
+ones for every ``t`` of a set (a segment and its ends for ``T_e`` affine in ``t``, or its Bernstein
+coefficients; a box and its corners for ``T_e`` affine in each parameter), ``T_e(t) P subset gamma P``
+there, so the polytope norm of every product of length ``L`` is ``<= gamma^L`` and ``JSR <= gamma``.
+"""
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import flint
+
+from .exact import CertificateError, fq, q
+
+
+def _ints(text: str, where: str) -> list[int]:
+    try:
+        return [int(x) for x in text.split()]
+    except (AttributeError, ValueError):
+        raise CertificateError(f"{where}: malformed integer list {text!r}") from None
+
+
+def _require(condition: bool, message: str) -> None:
+    if not condition:
+        raise CertificateError(message)
+
+
+def verify_polytope_norm(matrices: Sequence[Sequence[flint.fmpq_mat]], vertices: Sequence[str],
+                         bases: Sequence[Sequence[str]], gamma: str, where: str) -> flint.fmpq:
+    """Verify a polytope-norm certificate: ``matrices[e][k]`` (for the ``e``-th matrix of the family,
+    its ``k``-th checked instance: an end, a corner, a Bernstein coefficient), ``vertices`` as
+    ``"x1 ... xn"``, ``bases[e][k]`` one comma-separated group of ``n`` vertex indices per vertex, and
+    the claimed ``gamma``; returns ``gamma < 1``, the largest ``sum |c|``. ``where`` names the set of
+    parameters in messages (``"on [lo, hi]"``)."""
+    n = matrices[0][0].nrows()
+    points = [_ints(v, "vertex") for v in vertices]
+    _require(bool(points) and all(len(v) == n for v in points), f"vertices must have {n} coordinates")
+    m = len(points)
+    v = flint.fmpq_mat(n, m, [points[j][i] for i in range(n) for j in range(m)])
+    _require(v.rank() == n, "the vertices do not span R^n")
+    _require(len(bases) == len(matrices), "one list of bases per transition matrix")
+    inverses: dict[tuple[int, ...], flint.fmpq_mat] = {}
+    largest = flint.fmpq(0)
+    for e, (instances, per_e) in enumerate(zip(matrices, bases)):
+        _require(len(per_e) == len(instances), "one list of bases per Bernstein coefficient")
+        for matrix, text in zip(instances, per_e):
+            groups = str(text).split(",")
+            _require(len(groups) == m, "one basis per vertex")
+            images = matrix * v
+            for i, group in enumerate(groups):
+                basis = tuple(_ints(group, "basis"))
+                _require(len(basis) == n and all(0 <= j < m for j in basis), f"basis {basis} is malformed")
+                if basis not in inverses:
+                    sub = flint.fmpq_mat(n, n, [points[j][r] for r in range(n) for j in basis])
+                    _require(sub.rank() == n, f"basis {basis} is singular")
+                    inverses[basis] = sub.inv()
+                c = inverses[basis] * flint.fmpq_mat(n, 1, [images[r, i] for r in range(n)])
+                total = sum((abs(c[r, 0]) for r in range(n)), flint.fmpq(0))
+                _require(total < 1, f"{where}: T_{e} maps vertex {i} to norm {total} >= 1")
+                largest = max(largest, total)
+    _require(fq(q(gamma)) == largest, f"gamma {where} is {largest}, not {gamma}")
+    return largest
