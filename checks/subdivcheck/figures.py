@@ -523,6 +523,239 @@ def limit_rows(scheme: str, ids: list[str], certs: dict[str, dict[str, Any]],
     return out
 
 
+# ------------------------------------------------------------------ a failure made visible
+
+def round_inside(lo: float, hi: float) -> Fraction:
+    """The decimal with the fewest digits strictly inside (lo, hi), nearest its middle."""
+    mid = (lo + hi) / 2
+    first = 1 - math.floor(math.log10(abs(mid))) if mid else 1  # two significant digits
+    for digits in range(first, first + 12):
+        v = Fraction(round(mid * 10**digits), 10**digits)
+        if lo < v < hi:
+            return v
+    return Fraction(mid).limit_denominator(10**12)
+
+
+def failure_values(claim: dict[str, Any], cert: dict[str, Any]) -> tuple[Fraction, Fraction] | None:
+    """For a refuted continuity claim: a parameter inside the printed range where ``C^k`` is
+    certified to fail, and one where ``C^k`` is certified (both short decimals)."""
+    b = bounds(claim, cert)
+    printed = C.published_bounds(claim.get("published")) or []
+    bad = None
+    for p0, p1 in printed:
+        for r0, r1 in b.refuted:
+            lo = max(x for x in (p0, r0, -math.inf) if x is not None)
+            hi = min(x for x in (p1, r1, math.inf) if x is not None)
+            if lo < hi and math.isfinite(lo) and math.isfinite(hi):
+                bad = bad or round_inside(lo, hi)
+    pieces = merged([(p[0], p[1]) for p in b.pieces])
+    if bad is None or not pieces:
+        return None
+    lo, hi = max(pieces, key=lambda p: p[1] - p[0])
+    return bad, round_inside(lo, hi)
+
+
+def failure_figure(paper: str, claim: dict[str, Any], cert: dict[str, Any],
+                   values: tuple[Fraction, Fraction]) -> Figure:
+    """The k-th derivative of the basic limit function inside the certified range beside the
+    same inside the refuted part of the printed range, where it does not exist."""
+    k, a, name = int(cert["level"]), int(cert["arity"]), str(cert.get("parameter") or "t")
+    low, coeffs = C.laurent(cert["mask"])
+    bad, good = values
+    tables, panels = {}, []
+    for tag, v, verdict in (("good", good, "certified"), ("bad", bad, "refuted")):
+        mask = [C.evaluate(r, v) for r in coeffs]
+        level, first, vals = limit_values(low, mask, a)
+        diffs = vals
+        for _ in range(k):
+            diffs = [y - x for x, y in zip(diffs, diffs[1:])]
+        scale = float(a) ** (k * level)
+        pts = [((first + i + k / 2) / a ** level, d * scale) for i, d in enumerate(diffs)]
+        pts = pts[::max(1, len(pts) // (4 * DRAWN_POINTS))]
+        span = (max(y for _, y in pts) - min(y for _, y in pts)) or 1.0
+        fname = f"{paper}-fail-{place_name(claim['id'])}-{tag}.dat"
+        tables[fname] = table(simplify(pts, pts[-1][0] - pts[0][0], span, tol=0.0005))
+        title = r"\varphi" + ("'" * k if k < 4 else f"^{{({k})}}")
+        panels += [rf"\nextgroupplot[title={{${title}$ at ${C.param_tex(name)} = {T.frac(v)}$ "
+                   rf"({verdict})}}]", rf"\addplot[limitcurve] table {{{fname}}};"]
+    picture = "\n".join([
+        r"\begin{tikzpicture}",
+        r"\begin{groupplot}[limitaxis, width=0.47\textwidth, height=4.6cm, "
+        r"group style={group size=2 by 1, horizontal sep=1.4cm}]", *panels,
+        r"\end{groupplot}", r"\end{tikzpicture}"])
+    caption = (rf"The derivative of order {k} of the basic limit function of "
+               rf"{T.code(str(cert.get('scheme')))}, the statement being \claimref{{{claim['id']}}}: "
+               rf"left, at ${C.param_tex(name)} = {T.frac(good)}$, where $C^{{{k}}}$ is "
+               rf"certified; right, at ${C.param_tex(name)} = {T.frac(bad)}$, inside the printed "
+               rf"range but where $C^{{{k}}}$ is certified to fail: the divided differences "
+               rf"do not converge. Drawn from the mask in {cert_names([claim.get('certificate')])} "
+               rf"by iterating the refinement rule (floating point, for drawing only).")
+    return Figure(f"fig:fail:{paper}:{place_name(claim['id'])}", [claim["id"]], picture,
+                  caption, f"A derivative inside and outside the true range of "
+                  f"{T.code(place_name(claim['id']))}", tables)
+
+
+def place_name(claim_id: str) -> str:
+    return claim_id.split(":", 1)[-1]
+
+
+# ------------------------------------------------------------------ overview of a family
+
+@dataclass
+class Lane:
+    """One lane of an overview row: a style, a label, and intervals (None: unbounded end)."""
+    style: str
+    label: str
+    spans: list[tuple[float | None, float | None]]
+    claim: str = ""  # the continuity claim whose printed range this lane is
+
+
+def family_rows(ids: list[str], certs: dict[str, dict[str, Any]],
+                claims: dict[str, dict[str, Any]]) -> dict[int, list[Lane]]:
+    """Per level k of one scheme: the printed range of each continuity claim, the set where
+    Huang's criterion (Step 4) holds, the certified and the refuted set."""
+    rows: dict[int, list[Lane]] = {}
+    for cid in ids:
+        cert = certs[cid]
+        if cert.get("kind") != "continuity":
+            continue
+        k = int(cert["level"])
+        lanes = rows.setdefault(k, [])
+        lanes.insert(0, Lane("published", T.code(cid.split(":")[-1]),
+                             C.published_bounds(claims[cid].get("published")) or [], cid))
+    for cid in ids:
+        cert = certs[cid]
+        k = int(cert.get("level", -1)) if cert.get("kind") in ("criterion", "continuity") else -1
+        if k not in rows:
+            continue
+        if cert["kind"] == "criterion":
+            spans = [(None if lo is None else C.value(lo), None if hi is None else C.value(hi))
+                     for lo, hi in C.criterion_set(cert)]
+            rows[k].append(Lane("criterion", "Huang's criterion", spans))
+        else:
+            b = bounds(claims[cid], cert)
+            rows[k].append(Lane("proved, lvl1", "certified", [(lo, hi) for lo, hi in merged(
+                [(p[0], p[1]) for p in b.pieces])]))
+            rows[k].append(Lane("refuted", "refuted", merged(
+                [(-math.inf if lo is None else lo, math.inf if hi is None else hi)
+                 for lo, hi in b.refuted])))
+    order = {"published": 0, "criterion": 1, "proved, lvl1": 2, "refuted": 3}
+    for k, lanes in rows.items():  # one lane of each derived kind per level, in that order
+        seen: set[str] = set()
+        rows[k] = sorted((ln for ln in lanes if ln.style == "published" or not (
+            ln.label in seen or seen.add(ln.label))), key=lambda ln: order[ln.style])
+    return rows
+
+
+def overview_axis(rows: dict[int, list[Lane]], name: str, specials: list[Fraction],
+                  title: str) -> tuple[str, float]:
+    """One axis: x the parameter, one band per level (C^0 at the top), a lane per range."""
+    marks = [e for lanes in rows.values() for ln in lanes if ln.style == "published"
+             for span in ln.spans for e in span if e is not None]
+    marks += [float(v) for v in specials]
+    xmin, xmax = plot_range(marks or [-1.0, 1.0], 0.12)
+    body, y, ticks, labels = [], 0.0, [], []
+    for k in sorted(rows):
+        lanes = rows[k]
+        top = y
+        for ln in lanes:
+            y += 1
+            for lo, hi in ln.spans:
+                x0 = xmin if lo is None else max(lo, xmin)
+                x1 = xmax if hi is None else min(hi, xmax)
+                if x0 <= x1:
+                    body.append(rf"\draw[{ln.style}] (axis cs:{num(x0)},{num(y)}) -- "
+                                rf"(axis cs:{num(x1)},{num(y)});")
+            body.append(rf"\node[lane label] at ({{rel axis cs:1,0}} |- {{axis cs:0,{num(y)}}}) "
+                        rf"{{{ln.label}}};")
+        ticks.append((top + y + 1) / 2)
+        labels.append(f"$C^{{{k}}}$")
+        y += 1
+        body.append(rf"\draw[level sep] ({{rel axis cs:0,0}} |- {{axis cs:0,{num(y)}}}) -- "
+                    rf"({{rel axis cs:1,0}} |- {{axis cs:0,{num(y)}}});")
+    for v in specials:
+        if xmin < v < xmax:
+            body.append(vline("special", float(v), "0", num(y)))
+            body.append(rf"\node[special label, anchor=south] at (axis cs:{num(float(v))},-0.6) "
+                        rf"{{${C.param_tex(name)} = {T.frac(v)}$}};")
+    height = 0.42 * y + 1.2
+    head = (rf"\begin{{axis}}[overviewaxis, height={height:.2f}cm, xmin={num(xmin)}, "
+            rf"xmax={num(xmax)}, ymin=-0.6, ymax={num(y)}, y dir=reverse, "
+            rf"ytick={{{','.join(num(t) for t in ticks)}}}, yticklabels={{{','.join(labels)}}}, "
+            rf"xlabel={{${C.param_tex(name)}$}}, title={{{title}}}]")
+    return "\n".join([head, *[b for b in body if b], r"\end{axis}"]), height
+
+
+OVERVIEW_LEGEND = (r"\textcolor{black}{$\vdash\!\dashv$} printed range \quad "
+                   r"\textcolor{lvl0}{\rule[0.5ex]{1.2em}{1.2pt}} Huang's criterion holds \quad "
+                   r"\textcolor{lvl1}{\rule[0.3ex]{1.2em}{3pt}} certified $C^k$ \quad "
+                   r"\textcolor{black!55}{\rule[0.3ex]{1.2em}{3pt}} certified not $C^k$ \quad "
+                   r"\textcolor{black!50}{- $\cdot$ -} special value")
+
+
+def overview_figure(paper: str, scheme: str, rows: dict[int, list[Lane]], name: str,
+                    specials: list[Fraction], certificates: list[str | None]) -> Figure:
+    axis, _ = overview_axis(rows, name, specials, T.code(scheme))
+    picture = "\n".join([r"\begin{tikzpicture}", axis,
+                          rf"\node[legend below] at (current axis.below south) "
+                          rf"{{{OVERVIEW_LEGEND}}};", r"\end{tikzpicture}"])
+    caption = (rf"Overview of {T.code(scheme)}: for each level $k$ (one band), the range each "
+               rf"continuity statement prints (labelled with its place), the exact set where "
+               rf"Huang's criterion holds, where $C^k$ is certified (JSR below 1) and where "
+               rf"it is certified not to hold ($\rho(T_w) > 1$), on one axis of "
+               rf"${C.param_tex(name)}$. Certificates: {cert_names(certificates)}.")
+    placed = sorted(ln.claim for lanes in rows.values() for ln in lanes if ln.claim)
+    return Figure(f"fig:overview:{paper}:{scheme}", placed, picture, caption,
+                  f"Overview of {T.code(scheme)}", {})
+
+
+def summary_figure(paper: str, families: list[tuple[str, dict[int, list[Lane]], str,
+                                                    list[Fraction]]]) -> Figure:
+    """One row per continuity statement of the paper, its printed range scaled to [0, 1]: the
+    part where C^k is certified, where it is certified to fail, and Huang's criterion set."""
+    rows = []
+    for scheme, levels, _, _ in families:
+        for k, lanes in sorted(levels.items()):
+            derived = {ln.style: ln.spans for ln in lanes if ln.style != "published"}
+            for ln in lanes:
+                ends = [e for span in ln.spans for e in span]
+                if ln.style != "published" or not ends or None in ends:
+                    continue
+                rows.append((ln.claim, scheme, k, min(ends), max(ends), derived))
+    body, y = [], 0
+    for cid, scheme, k, p0, p1, derived in rows:
+        y += 1
+        width = p1 - p0
+        for style, spans in derived.items():
+            lane = y + {"criterion": -0.22, "proved, lvl1": 0.0, "refuted": 0.0}[style]
+            for lo, hi in spans:
+                u0 = max(0.0, ((p0 if lo is None else lo) - p0) / width)
+                u1 = min(1.0, ((p1 if hi is None else hi) - p0) / width)
+                if u0 < u1:
+                    body.append(rf"\draw[{style}] (axis cs:{num(u0)},{num(lane)}) -- "
+                                rf"(axis cs:{num(u1)},{num(lane)});")
+        body.append(rf"\draw[published] (axis cs:0,{num(y + 0.25)}) -- (axis cs:1,{num(y + 0.25)});")
+    ticks = ",".join(str(i + 1) for i in range(len(rows)))
+    labels = ",".join(rf"{{{T.code(place_name(cid))} ({T.code(scheme)}, $C^{{{k}}}$)}}"
+                      for cid, scheme, k, *_ in rows)
+    picture = "\n".join([
+        r"\begin{tikzpicture}",
+        rf"\begin{{axis}}[overviewaxis, width=0.62\textwidth, height={0.5 * y + 1.6:.2f}cm, "
+        rf"xmin=-0.03, xmax=1.03, ymin=0.4, ymax={y + 0.6}, y dir=reverse, ytick={{{ticks}}}, "
+        rf"yticklabels={{{labels}}}, ylabel={{}}, xtick={{0,0.25,0.5,0.75,1}}, "
+        rf"xticklabels={{lower end,,middle,,upper end}}, xlabel={{the printed range}}]",
+        *body, r"\end{axis}",
+        rf"\node[legend below] at (current axis.below south) {{{OVERVIEW_LEGEND}}};",
+        r"\end{tikzpicture}"])
+    caption = ("Every continuity statement of the paper, its printed parameter range scaled to "
+               "one length (black): where $C^k$ is certified (green), where it is certified to "
+               "fail (grey) and where Huang's criterion holds (blue, above). A grey bar inside "
+               "the black one is a part of the printed range where the statement is false. "
+               "Each family's overview figure shows the same on the parameter's own axis.")
+    return Figure(f"fig:summary:{paper}:all", [], picture, caption,
+                  "Summary of the continuity statements", {})
+
+
 # ------------------------------------------------------------------ all figures
 
 def make(data: dict[str, Any], certs: dict[str, dict[str, Any]]) -> tuple[list[Figure],
@@ -544,6 +777,7 @@ def make(data: dict[str, Any], certs: dict[str, dict[str, Any]]) -> tuple[list[F
                 by_scheme[key].append(cid)
     unexpected = (KeyError, TypeError, ValueError, IndexError, ZeroDivisionError, AttributeError)
     limit_index: dict[str, int] = {}
+    families: dict[str, list[tuple[str, dict[int, list[Lane]], str, list[Fraction]]]] = {}
     for (paper, scheme), ids in sorted(by_scheme.items()):
         ids.sort()
         specials = sorted({C.fraction(e["value"]) for cid in ids
@@ -560,12 +794,28 @@ def make(data: dict[str, Any], certs: dict[str, dict[str, Any]]) -> tuple[list[F
                 messages.append(f"{paper}/{scheme}: eigenvalue figure ({e!r})")
         continuity = [cid for cid in ids if certs[cid].get("kind") == "continuity"]
         if continuity:
+            name = str(certs[continuity[0]].get("parameter") or "t")
             try:
-                name = str(certs[continuity[0]].get("parameter") or "t")
+                rows = family_rows(ids, certs, claims)
+                figures.append(overview_figure(paper, scheme, rows, name, specials,
+                                               [claims[c].get("certificate") for c in ids]))
+                families.setdefault(paper, []).append((scheme, rows, name, specials))
+            except unexpected as e:
+                messages.append(f"{paper}/{scheme}: overview figure ({e!r})")
+            try:
                 figures.append(jsr_figure(paper, scheme, [bounds(claims[cid], certs[cid])
                                                           for cid in continuity], name, specials))
             except unexpected as e:
                 messages.append(f"{paper}/{scheme}: JSR figure ({e!r})")
+            for cid in continuity:
+                if claims[cid]["verdict"] != "refuted":
+                    continue
+                try:
+                    values = failure_values(claims[cid], certs[cid])
+                    if values:
+                        figures.append(failure_figure(paper, claims[cid], certs[cid], values))
+                except unexpected as e:
+                    messages.append(f"{cid}: failure figure ({e!r})")
         try:
             for row in limit_rows(scheme, [c for c in ids if "mask" in certs[c]] + [
                     c for c in continuity], certs, claims):
@@ -574,4 +824,6 @@ def make(data: dict[str, Any], certs: dict[str, dict[str, Any]]) -> tuple[list[F
                 figures.append(limit_figure(paper, row, index))
         except unexpected as e:
             messages.append(f"{paper}/{scheme}: limit-function figure ({e!r})")
+    for paper, items in families.items():
+        figures.append(summary_figure(paper, items))
     return figures, messages

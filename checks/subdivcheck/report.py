@@ -1,8 +1,8 @@
 """Generate the LaTeX report from the checker's verdicts and build it into a PDF.
 
 Usage: ``python -m subdivcheck.report VERDICTS_JSON OUT_DIR [--proofs DIR]``.
-Writes the fragments (summary, errata, one part per paper with its figures, the claim macros,
-the reproducibility appendix) and the figures' data tables into OUT_DIR, builds the hand-written
+Writes the fragments (summary, key findings, the corrections table, the exact sets, one part per
+paper with its figures, the claim macros, the worked certificate and the reproducibility appendix) and the figures' data tables into OUT_DIR, builds the hand-written
 frame ``paper/report.tex`` with latexmk in OUT_DIR/latex, and moves the result to
 OUT_DIR/report.pdf only when the build succeeded. The certificates that the verdicts name are
 read from the --proofs folder for the figures and for typesetting exact sets.
@@ -22,6 +22,7 @@ from pathlib import Path
 from typing import Any
 
 from . import figures as F
+from . import report_findings as K
 from . import report_tables as R
 from . import report_tex as T
 from .report_tables import VERDICTS, counts
@@ -189,12 +190,18 @@ def write_fragments(data: dict[str, Any], verdicts: Path, proofs: Path, out: Pat
     try:
         parts = {f"claims-{p['id']}.tex": R.paper_tex(
             p, [c for c in data["claims"] if c["paper"] == p["id"]], certs,
-            [f for f in figures if f.label.split(":")[2] == p["id"]], PAPER)
+            [f for f in figures if f.label.split(":")[2] == p["id"]
+             and not f.label.startswith("fig:summary:")], PAPER)
             for p in data["papers"]}
     except ValueError as e:
         raise ReportError(str(e)) from None
     fragments = {"summary.tex": R.summary_tex(data), "papers-list.tex": R.papers_list_tex(data),
-                 "errata.tex": R.errata_tex(data, certs), "macros.tex": R.macros_tex(data, certs),
+                 "findings.tex": K.findings_tex(data, certs) + "".join(
+                     f.tex() for f in figures if f.label.startswith("fig:summary:")),
+                 "corrections.tex": K.corrections_tex(data, certs),
+                 "origins.tex": K.origins_tex(data), "exactsets.tex": K.exact_sets_tex(data, certs),
+                 "worked.tex": K.worked_tex(data, certs, proofs),
+                 "macros.tex": R.macros_tex(data, certs),
                  "papers.tex": "".join(rf"\input{{claims-{p['id']}}}" + "\n"
                                        for p in data["papers"]),
                  "figure-notes.tex": figure_notes_tex(figures, messages + figure_messages),
@@ -225,7 +232,9 @@ def write_figures(figures: list[F.Figure], folder: Path) -> None:
 
 def figure_notes_tex(figures: list[F.Figure], messages: list[str]) -> str:
     """What the figures are drawn from, and what could not be drawn (said in the report)."""
-    kinds = {"eig": "eigenvalue moduli", "jsr": "JSR bounds", "limit": "basic limit functions"}
+    kinds = {"summary": "summaries", "overview": "family overviews", "eig": "eigenvalue moduli",
+             "jsr": "JSR bounds", "limit": "basic limit functions",
+             "fail": "derivatives inside and outside a true range", "rows": "row ranges"}
     made = [kinds[f.label.split(":")[1]] for f in figures]
     said = ", ".join(f"{made.count(k)} of {k}" for k in kinds.values() if k in made) or "none"
     out = [rf"Figures drawn from the certificates: {said}."]

@@ -1,4 +1,4 @@
-"""The generated parts of the report: counts, the errata table, one part per paper following the
+"""The generated parts of the report: counts, one part per paper following the
 paper's own sections (a table of every claim, hand-written notes, figures), and the macros by
 which hand-written prose refers to claims without typing their verdicts or values.
 """
@@ -87,81 +87,6 @@ def papers_list_tex(data: dict[str, Any]) -> str:
                      rf"(\emph{{{T.text(p['title_en'])}}}), {T.text(p['venue'])}: "
                      rf"{sum(n.values())} claims" + (f": {said}." if said else "."))
     return "\n".join([r"\begin{itemize}", *items, r"\end{itemize}", ""])
-
-
-# ------------------------------------------------------------------ errata
-
-def cause(note: str | None, limit: int = 104) -> str:
-    """The likely cause from a checker's note: the transcriber's judgement when it has one
-    (OCR, typo, ...), else the note; its first sentence, cut near ``limit`` characters."""
-    if not note:
-        return ""
-    note = " ".join(note.split())
-    checker, _, judgement = note.partition("Transcriber: ")
-    said = (judgement or checker).strip()
-    end = said.find(". ")
-    if 0 < end < limit:
-        return said[:end + 1]
-    if len(said) > limit:
-        cut = max(said.rfind("; ", 0, limit), said.rfind(", ", 0, limit), said.rfind(" ", 0, limit))
-        return said[:cut].rstrip(",;") + " \u2026"
-    return said
-
-
-def short_location(location: str, limit: int = 36) -> str:
-    """The location up to its first ";", and to the last comma within ``limit`` characters (the
-    claim's row has all of it)."""
-    head = location.split(";")[0]
-    parts, out = head.split(", "), ""
-    for part in parts:
-        if out and len(out) + len(part) + 2 > limit:
-            break
-        out = f"{out}, {part}" if out else part
-    return out + ("\u2026" if out != location else "")
-
-
-SHORT = 58  # visible characters of a value shown in the errata table; longer ones are linked
-
-
-def visible(tex: str) -> int:
-    """About how many characters a TeX string shows."""
-    return len(re.sub(r"\\[A-Za-z]+|\\.|[{}$^_]|\s+", "", tex))
-
-
-def errata_tex(data: dict[str, Any], certs: dict[str, dict]) -> str:
-    """The errata table, meant to fit one page: per erratum the claim (linked to its row), the
-    location, the value as printed and corrected (a long formula is left to the claim's row,
-    linked), then a line with the likely cause and the certificate (the whole note is in the
-    claim's row)."""
-    errata = [c for c in data["claims"] if c["verdict"] == "erratum"]
-    if not errata:
-        return r"No claim has the verdict \verdict{erratum}." + "\n"
-    width = r"P{\dimexpr(\linewidth-6.3cm-6\tabcolsep)/2\relax}"
-    lines = [r"{\scriptsize\renewcommand{\arraystretch}{0.94}",
-             rf"\begin{{longtable}}{{@{{}}P{{2.95cm}}P{{3.35cm}}{width}{width}@{{}}}}",
-             r"\toprule",
-             r"Claim & Location & As printed & Corrected \\",
-             r"\multicolumn{4}{@{}l@{}}{\quad Cause \hfill certificate (in "
-             r"\texttt{proofs/<paper>/})} \\",
-             r"\midrule\endhead", r"\midrule\multicolumn{4}{r@{}}{\emph{continued}}\endfoot",
-             r"\bottomrule\endlastfoot"]
-    rows = []
-    for c in errata:
-        cert = certs.get(c["id"])
-        link = rf"\hyperlink{{{anchor(c['id'])}}}{{\emph{{see the row}}}}"
-        as_printed = T.printed(c["printed"]) if c["printed"] else ""
-        if not as_printed or visible(as_printed) > SHORT:
-            as_printed = shown(c, "published", cert)
-        corrected = shown(c, "derived", cert)
-        certificate = (c["certificate"] or "---").removeprefix(f"proofs/{c['paper']}/")
-        rows.append(" & ".join([
-            rf"\hyperlink{{{anchor(c['id'])}}}{{{T.code(c['id'])}}}",
-            T.text(short_location(c["location"])),
-            as_printed if visible(as_printed) <= SHORT else link,
-            corrected if visible(corrected) <= SHORT else link]) + r" \\*" + "\n"
-            + r"\multicolumn{4}{@{}>{\raggedright\arraybackslash}p{\textwidth}@{}}{\quad "
-            + rf"\emph{{{T.text(cause(c['note']))}}}\hfill{T.code(certificate)}}} \\")
-    return "\n".join([*lines, "\n\\addlinespace[0.6pt]\n".join(rows), r"\end{longtable}}", ""])
 
 
 # ------------------------------------------------------------------ the paper's sections

@@ -30,30 +30,39 @@ GBSN_BLOCKS = {*range(0x00, 0x05), *range(0x20, 0x27), *range(0x30, 0x33), *rang
                0x9E, 0x9F, 0xFE, 0xFF}
 # In plain text: a Greek name or a letter as a word, with an optional one-token super- or
 # subscript (theta, C^0, T_e, sigma_a), else any one character.
-TEXT_TOKEN = re.compile(r"\b(%s|[A-Za-z])(?:([\^_])(-?[0-9]+|[A-Za-z]))?\b|(.)" % "|".join(GREEK),
-                        re.S)
+# A Greek name with trailing digits is indexed (alpha2 -> alpha_2).
+TEXT_TOKEN = re.compile(r"\b(%s|[A-Za-z])(?:([\^_])(-?[0-9]+|[A-Za-z])|(?<=[a-z]{2})([0-9]+))?\b|(.)"
+                        % "|".join(GREEK), re.S)
 
 
-SCRIPT_GROUP = re.compile(r"([A-Za-z0-9)])\^\{([A-Za-z0-9+\-/*,.()=]{1,24})\}")
+# A script group: ``x^{j/2}`` or ``z^(a-1)`` (short, no nested brackets).
+SCRIPT_GROUP = re.compile(r"([A-Za-z0-9)])\^(?:\{([A-Za-z0-9+\-/*,.()=]{1,24})\}|\(([A-Za-z0-9+\-/* ]{1,16})\))")
+SPELLING = {"Hoelder": "H\u00f6lder"}
 
 
 def text(s: str) -> str:
     """Plain text as LaTeX: specials escaped, Greek names and simple scripts set in math
     (``x^2``, ``x**2``, ``z^{j/2}``)."""
     s = re.sub(r"\s+", " ", s.replace("**", "^")).strip()
+    for ascii_form, spelled in SPELLING.items():
+        s = s.replace(ascii_form, spelled)
     parts, last = [], 0
     for m in SCRIPT_GROUP.finditer(s):
-        base = m.group(1)
-        parts += [_text(s[last:m.start()]), rf"\({base}^{{{m.group(2)}}}\)"]
+        base, script = m.group(1), m.group(2) or m.group(3).replace(" ", "")
+        parts += [_text(s[last:m.start()]), rf"\({base}^{{{script}}}\)"]
         last = m.end()
     return "".join(parts) + _text(s[last:])
 
 
 def _text(s: str) -> str:
     def token(m: re.Match[str]) -> str:
-        base, op, script, ch = m.groups()
+        base, op, script, index, ch = m.groups()
         if ch is not None:
             return char(ch)
+        if index is not None:
+            if base not in GREEK:
+                return base + index
+            op, script = "_", index
         if base not in GREEK and not op:
             return base
         name = "\\" + base if base in GREEK else base

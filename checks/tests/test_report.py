@@ -147,22 +147,25 @@ def two_builds(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, Path, st
 def test_builds_a_pdf(two_builds: tuple[Path, Path, str]) -> None:
     out = two_builds[0]
     assert (out / "report.pdf").read_bytes().startswith(b"%PDF")
-    for fragment in ("summary", "errata", "claims-huang2006", "claims-sun_qi2023",
+    for fragment in ("summary", "findings", "corrections", "claims-huang2006", "claims-sun_qi2023",
                      "claims-toy2000", "reproducibility", "macros", "papers-list"):
         assert (out / f"{fragment}.tex").is_file()
-    assert r"\hyperlink" in (out / "errata.tex").read_text()
+    assert r"\hyperlink" in (out / "corrections.tex").read_text()
 
 
 def test_figures_of_each_kind_are_drawn_and_included(two_builds: tuple[Path, Path, str]) -> None:
     out = two_builds[0]
     body = (out / "figures" / "figures-body.tex").read_text()
-    for label in ("fig:eig:toy2000:toy", "fig:jsr:toy2000:toy", "fig:limit:toy2000:0"):
+    labels = ("fig:eig:toy2000:toy", "fig:overview:toy2000:toy", "fig:jsr:toy2000:toy",
+              "fig:limit:toy2000:0", "fig:summary:toy2000:all")
+    for label in labels:
         assert label in body
-    assert body.count(r"\begin{tikzpicture}") == 3
+    assert body.count(r"\begin{tikzpicture}") == len(labels)
     assert (out / "figures" / "figures.pdf").read_bytes().startswith(b"%PDF")
     assert list((out / "figures").glob("*.dat"))
     toy = (out / "claims-toy2000.tex").read_text()
-    assert toy.count(r"\includegraphics[page=") == 3
+    assert toy.count(r"\includegraphics[page=") == 4  # the summary is in the key findings
+    assert "fig:summary:toy2000:all" in (out / "findings.tex").read_text()
     assert r"\ref{fig:eig:toy2000:toy}" in toy  # the criterion claim's row points to it
     # the eigenvalue moduli of (x - 1)(x - t), sorted: max(1, |t|) and min(1, |t|)
     rows = [r.split() for r in (out / "figures" / "toy2000-toy-eig0.dat").read_text()
@@ -211,7 +214,7 @@ def test_text_of_the_pdf_has_the_verdicts_and_the_titles(two_builds: tuple[Path,
         pytest.skip("pdftotext not on PATH")
     text = subprocess.run(["pdftotext", str(two_builds[0] / "report.pdf"), "-"],
                           capture_output=True, text=True, check=True).stdout
-    for expected in ("Errata", "Methods", "Reproducibility", "Continuity Analysis",
+    for expected in ("Key findings", "Corrections", "Methods", "Reproducibility", "Continuity Analysis",
                      "toy2000:thm1.1", "erratum", "References"):
         assert expected in text
 

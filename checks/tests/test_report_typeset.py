@@ -92,10 +92,3 @@ def test_checker_lists_are_labelled_by_kind() -> None:
              "published": "[3, 1/8, z**4]"}
     shown = V.shown(claim, "published", None)
     assert "k = 3" in shown and r"d_{3}(z) = z^{4}" in shown
-
-
-def test_cause_prefers_the_transcribers_judgement() -> None:
-    assert R.cause("The sum is 5. Transcriber: a typo for 3.") == "a typo for 3."
-    assert R.short_location("Section 4, Table 1, row 1 (x), column y (generating function)") == \
-        "Section 4, Table 1, row 1 (x)\u2026"
-    assert R.cause("x " * 400).endswith("\u2026")

@@ -1,0 +1,191 @@
+"""Typesetting of exact values for every table of the report, from structured data only.
+
+A real algebraic number is given by its minimal polynomial and an isolating interval (a
+certificate's candidate ``{"poly", "interval", "approx"}``, or an end of an exact smoothness set
+``{"exact", "decimal", "closed"}`` of the verdicts' ``truth`` field); it is typeset as a
+fraction, a closed form with one square root, or in words, "the real root ≈ 0.1927292 of
+32θ³ + 4θ − 1". An exact smoothness set (issue 12: ``holds`` / ``fails`` / ``undecided``, each a
+list of intervals) is read from the claim's ``truth`` when the verdicts have it, else derived
+from its continuity certificate (certified pieces, refuted cells): :func:`exact_sets`.
+"""
+from __future__ import annotations
+
+import math
+import re
+from dataclasses import dataclass, field
+from fractions import Fraction
+from typing import Any
+
+from . import report_certs as C
+from . import report_tex as T
+
+DIGITS = 7  # significant digits of the decimal shown beside an algebraic number
+RATIONAL = re.compile(r"-?\d+(?:/\d+)?")
+ROOT = re.compile(r"(?:the )?root of (.+) in \[\s*(-?\d+(?:/\d+)?),\s*(-?\d+(?:/\d+)?)\s*\]")
+
+
+def var_tex(name: str) -> str:
+    """A parameter's name as math: ``theta`` -> ``\\theta``, ``alpha2`` -> ``\\alpha_{2}``."""
+    m = re.fullmatch(r"([A-Za-z]+?)_?(\d+)", name)
+    base, sub = (m.group(1), m.group(2)) if m else (name, "")
+    head = "\\" + base if base in T.GREEK else base
+    return head + (f"_{{{sub}}}" if sub else "")
+
+
+def sig(v: float, digits: int = DIGITS) -> str:
+    """``v`` to ``digits`` significant digits, as a plain decimal (never an exponent)."""
+    if v == 0 or not math.isfinite(v):
+        return "0" if v == 0 else ("-" if v < 0 else "") + r"\infty"
+    places = max(0, digits - 1 - math.floor(math.log10(abs(v))))
+    return f"{v:.{places}f}"
+
+
+BRIEF_DEGREE = 6  # above this degree a compact line names the degree instead of the polynomial
+
+
+def root_words(poly: list[Fraction], lo: Fraction, hi: Fraction, var: str) -> str:
+    """A real algebraic number as math (no $): rational, one square root, or in words."""
+    if len(poly) <= 3:
+        return T.algebraic(poly, lo, hi)
+    approx = sig(T.algebraic_value(poly, lo, hi))
+    if len(poly) - 1 > BRIEF_DEGREE:
+        return rf"{approx}\ldots\text{{ (a root of degree {len(poly) - 1})}}"
+    return rf"\text{{the real root $\approx$ }}{approx}\text{{ of }}{T.poly_tex(poly, var_tex(var))}"
+
+
+@dataclass(frozen=True)
+class End:
+    """An interval end: its typeset value, a float for ordering and drawing, and closedness."""
+    tex: str
+    value: float
+    closed: bool
+
+
+@dataclass(frozen=True)
+class Span:
+    lo: End | None  # None: unbounded
+    hi: End | None
+
+    def tex(self) -> str:
+        if self.lo is not None and self.hi is not None and self.lo.value == self.hi.value:
+            return r"\{%s\}" % self.lo.tex
+        return ("[" if self.lo and self.lo.closed else "(") \
+            + (r"-\infty" if self.lo is None else self.lo.tex) + ", " \
+            + (r"\infty" if self.hi is None else self.hi.tex) \
+            + ("]" if self.hi and self.hi.closed else ")")
+
+
+@dataclass
+class ExactSets:
+    """Where ``S`` is ``C^level`` (holds), where not (fails), and what is undecided."""
+    level: int
+    parameter: str
+    holds: list[Span] = field(default_factory=list)
+    fails: list[Span] = field(default_factory=list)
+    undecided: list[Span] = field(default_factory=list)
+    source: str = "truth"  # or "certificate": derived here from the continuity certificate
+
+
+def union_tex(spans: list[Span]) -> str:
+    return r" \cup ".join(s.tex() for s in spans) if spans else r"\emptyset"
+
+
+# ------------------------------------------------------------------ from the verdicts' truth
+
+def truth_end(end: dict[str, Any], var: str) -> End | None:
+    """An end of the ``truth`` field; None when unbounded."""
+    dec = str(end.get("decimal", ""))
+    if dec in ("-inf", "inf"):
+        return None
+    exact = str(end.get("exact", "")).strip()
+    closed = bool(end.get("closed"))
+    if RATIONAL.fullmatch(exact):
+        v = Fraction(exact)
+        return End(T.frac(v), float(v), closed)
+    m = ROOT.fullmatch(exact)
+    if m:
+        poly = T.grammar_tex(m.group(1).replace(var, "x"), sets=False)
+        if poly is not None:
+            poly = re.sub(r"(?<![A-Za-z\\])x(?![A-Za-z])", lambda _: var_tex(var), poly)
+            words = rf"\text{{the real root $\approx$ }}{sig(float(dec))}\text{{ of }}{poly}"
+            return End(words, float(dec), closed)
+    raise ValueError(f"truth end {exact!r} is neither a rational nor 'the root of p in [l, u]'")
+
+
+def from_truth(truth: dict[str, Any]) -> ExactSets:
+    var = str(truth["parameter"])
+    sets = ExactSets(int(truth["level"]), var)
+    for key in ("holds", "fails", "undecided"):
+        getattr(sets, key).extend(Span(truth_end(i["lo"], var), truth_end(i["hi"], var))
+                                  for i in truth.get(key) or [])
+    return sets
+
+
+# ------------------------------------------------------------------ from a continuity certificate
+
+def candidate_end(cand: dict[str, Any], var: str, closed: bool) -> End:
+    poly, lo, hi, _ = T.decode_algebraic(cand)
+    return End(root_words(poly, lo, hi, var), C.value(cand), closed)
+
+
+def rational_end(v: Fraction, closed: bool) -> End:
+    """A rational end of a certified piece; long fractions as a decimal rounded inwards is the
+    table's business, here the exact value."""
+    return End(T.frac(v), float(v), closed)
+
+
+def from_certificate(cert: dict[str, Any]) -> ExactSets:
+    """Certified pieces (closed, rational ends) and the merged refuted cells (open, algebraic
+    ends) of a continuity certificate; what lies between is undecided."""
+    var = str(cert.get("parameter", "t"))
+    sets = ExactSets(int(cert["level"]), var, source="certificate")
+    for lo, hi in cert.get("certified") or []:
+        lo, hi = Fraction(str(lo)), Fraction(str(hi))
+        sets.holds.append(Span(rational_end(lo, True), rational_end(hi, True)))
+    cells = [cell for r in cert.get("refutations") or [] for cell in C.refuted_cells(r)]
+    ordered = sorted(cells, key=lambda c: (-math.inf if c[0] is None else C.value(c[0]),
+                                           math.inf if c[1] is None else C.value(c[1])))
+    merged: list[list[Any]] = []
+    for lo, hi in ordered:
+        a = -math.inf if lo is None else C.value(lo)
+        b = math.inf if hi is None else C.value(hi)
+        if merged and a <= merged[-1][1] + 1e-12 * (1 + abs(a)):  # touching cells join
+            if b > merged[-1][1]:
+                merged[-1][1], merged[-1][3] = b, hi
+        else:
+            merged.append([a, b, lo, hi])
+    sets.fails = [Span(None if lo is None else candidate_end(lo, var, False),
+                       None if hi is None else candidate_end(hi, var, False))
+                  for _, _, lo, hi in merged]
+    return sets
+
+
+def exact_sets(claim: dict[str, Any], cert: dict[str, Any] | None) -> ExactSets | None:
+    """The claim's exact smoothness sets: the verdicts' ``truth`` if present, else derived from
+    a continuity certificate; None for other claims."""
+    truth = claim.get("truth")
+    if isinstance(truth, dict):
+        return from_truth(truth)
+    if cert and cert.get("kind") == "continuity":
+        return from_certificate(cert)
+    return None
+
+
+def short_decimal(end: End, up: bool) -> str:
+    """An end for a compact line: a small fraction or words as they are, a long fraction as a
+    decimal rounded inwards (so the shown interval lies inside the exact one)."""
+    m = re.fullmatch(r"(-?)\\frac\{(\d+)\}\{(\d+)\}", end.tex)
+    if m and int(m.group(3)) > 1000:
+        return C.decimal(end.value, up)
+    return end.tex
+
+
+def compact_tex(spans: list[Span]) -> str:
+    """A union for one line: rounded-inwards decimals for long rational ends."""
+    parts = []
+    for s in spans:
+        lo = r"-\infty" if s.lo is None else short_decimal(s.lo, True)
+        hi = r"\infty" if s.hi is None else short_decimal(s.hi, False)
+        parts.append(("[" if s.lo and s.lo.closed else "(") + lo + ", " + hi
+                     + ("]" if s.hi and s.hi.closed else ")"))
+    return r" \cup ".join(parts) if parts else r"\emptyset"

@@ -1,0 +1,334 @@
+"""The front of the report: key findings, the one corrections table, the exact sets, the counts
+by origin, and the worked certificate of the appendix.
+
+Reads, when the verdicts have them, the fields ``origin`` (printed, implied, cited,
+reconstructed, example), ``source`` (author, text) and ``severity`` (result, misprint, artefact)
+of an erratum, ``transcriber_note`` and ``truth`` (exact smoothness sets); without them it falls
+back: no origin -> counted as "not recorded", no severity -> "unclassified" (sorted last), no
+truth -> the exact sets derived from the continuity certificate (report_exact.exact_sets).
+"""
+from __future__ import annotations
+
+import hashlib
+import re
+from pathlib import Path
+from typing import Any
+
+from . import report_exact as E
+from . import report_tex as T
+from .report_tables import anchor, natural, place
+from .report_values import shown
+
+SEVERITIES = ("result", "misprint", "artefact", "unclassified")
+SEVERITY_TEXT = {"result": "changes a result", "misprint": "misprint", "artefact":
+                 "artefact of the text", "unclassified": "not classified"}
+SOURCE_TEXT = {"author": "author", "text": "source text (check against the printed paper)"}
+ORIGINS = ("printed", "implied", "cited", "reconstructed", "example")
+SET_KINDS = ("continuity",)
+WORKED = "huang2006:thm3.2"  # the worked certificate of the appendix, when the verdicts have it
+RECHECK = "PYTHONPATH=checks .venv/bin/python -m subdivcheck.verdicts --only"
+
+
+def link(claim: dict[str, Any], text: str) -> str:
+    return rf"\hyperlink{{{anchor(claim['id'])}}}{{{text}}}"
+
+
+def severity(claim: dict[str, Any]) -> str:
+    """A refutation always changes a result; an erratum says its severity, or is unclassified."""
+    if claim["verdict"] == "refuted":
+        return "result"
+    s = claim.get("severity")
+    return s if s in SEVERITIES else "unclassified"
+
+
+def first_sentence(s: str) -> str:
+    """Up to the first full stop that ends a sentence (not one of "w.r.t.", "e.g.")."""
+    s = " ".join(s.split())
+    m = re.search(r"(?<!w\.r\.t)(?<!e\.g)(?<!i\.e)\.\s+(?=[A-Z])", s)
+    return s[:m.start() + 1] if m else s
+
+
+def conclusion(note: str | None) -> str:
+    """The checker's conclusion: the note's first clause (to the first "; " or sentence end),
+    without the detail after a colon when that clause is long."""
+    clause = re.split(r";\s|\.\s+(?=[A-Z])", " ".join((note or "").split()), maxsplit=1)[0]
+    return clause.split(": ")[0] if len(clause) > 140 else clause
+
+
+def location_head(claim: dict[str, Any]) -> str:
+    """The location up to its first comma-free qualifier: "Theorem 3, item 2"."""
+    return claim["location"].split(";")[0].split(" (")[0]
+
+
+# ------------------------------------------------------------------ key findings
+
+def sets_line(claim: dict[str, Any], sets: E.ExactSets) -> str:
+    """"C^k fails on ...; certified on ..." for one line."""
+    k, var = sets.level, E.var_tex(sets.parameter)
+    out = []
+    if sets.fails:
+        out.append(rf"not $C^{{{k}}}$ for ${var} \in {E.union_tex(sets.fails)}$")
+    if sets.holds:
+        out.append(rf"$C^{{{k}}}$ certified on ${E.compact_tex(sets.holds)}$")
+    if sets.undecided:
+        out.append(rf"undecided on ${E.compact_tex(sets.undecided)}$")
+    return "; ".join(out)
+
+
+def grouped(claims: list[dict[str, Any]], key: str) -> str:
+    """Links to several claims: their places, comma-separated."""
+    return ", ".join(link(c, T.code(place(c["id"]))) for c in claims) + f" ({len(claims)} {key})"
+
+
+def findings(data: dict[str, Any], certs: dict[str, dict]) -> list[tuple[str, list[str]]]:
+    """Per paper, the key findings as lines of LaTeX: refuted statements with their exact sets,
+    grouped refutations (a remark on several schemes, a column of several table rows), the
+    statements of equivalence ("iff") and their verdicts, and the errata that change a result."""
+    out = []
+    for paper in data["papers"]:
+        claims = [c for c in data["claims"] if c["paper"] == paper["id"]]
+        lines, groups = [], {}
+        for c in claims:
+            if c["verdict"] != "refuted":
+                continue
+            sets = E.exact_sets(c, certs.get(c["id"]))
+            if sets is not None:
+                lines.append(rf"\verdict{{refuted}} {link(c, T.text(location_head(c)))}: "
+                             rf"{T.text(c['statement'])} True: {sets_line(c, sets)}.")
+            else:
+                groups.setdefault((c["kind"], location_head(c).split(",")[0]), []).append(c)
+        for (kind, head), members in groups.items():
+            lines.append(rf"\verdict{{refuted}} {T.text(head)}: "
+                         rf"{T.text(first_sentence(members[0]['statement']))} "
+                         rf"Refuted in {grouped(members, 'claims')}.")
+        for c in claims:
+            if re.search(r"\biff\b|if and only if", c["statement"]) and c["verdict"] != "refuted":
+                lines.append(rf"\verdict{{{c['verdict']}}} {link(c, T.text(location_head(c)))}: "
+                             rf"{T.text(first_sentence(c['statement']))}")
+        for c in claims:
+            if c["verdict"] == "erratum" and severity(c) == "result":
+                lines.append(rf"\verdict{{erratum}} {link(c, T.text(location_head(c)))}: "
+                             rf"printed {shown(c, 'published', certs.get(c['id']))}, "
+                             rf"exact {shown(c, 'derived', certs.get(c['id']))}.")
+        n = {v: sum(c["verdict"] == v for c in claims) for v in ("erratum", "supported")}
+        lines.append(rf"{n['erratum']} further values are corrected (\verdict{{erratum}}, "
+                     r"Table~\ref{tab:corrections}); "
+                     rf"{n['supported']} general statements are \verdict{{supported}}.")
+        out.append((paper["id"], lines))
+    return out
+
+
+def findings_tex(data: dict[str, Any], certs: dict[str, dict]) -> str:
+    names = {p["id"]: p for p in data["papers"]}
+    out = []
+    for pid, lines in findings(data, certs):
+        out.append(rf"\paragraph{{\protect\hyperlink{{paper.{pid}}}{{{T.text(names[pid]['title_en'])}}}.}}")
+        out.append(r"\begin{itemize}\setlength{\itemsep}{1pt}\small")
+        out += [rf"\item {ln}" for ln in lines]
+        out.append(r"\end{itemize}")
+    return "\n".join(out) + "\n"
+
+
+# ------------------------------------------------------------------ the corrections table
+
+def correction(claim: dict[str, Any], cert: dict | None) -> str:
+    sets = E.exact_sets(claim, cert)
+    if sets is not None:
+        return sets_line(claim, sets)
+    return shown(claim, "derived", cert)
+
+
+def as_printed(claim: dict[str, Any], cert: dict | None) -> str:
+    return T.printed(claim["printed"]) if claim["printed"] else shown(claim, "published", cert)
+
+
+def correction_groups(data: dict[str, Any]) -> list[list[dict[str, Any]]]:
+    """Every erratum and refutation, by severity then paper and place; refutations of one kind
+    without exact sets (one remark on several schemes, one column of several table rows) form
+    one group."""
+    rows = [c for c in data["claims"] if c["verdict"] in ("erratum", "refuted")]
+    rows.sort(key=lambda c: (SEVERITIES.index(severity(c)), c["paper"], natural(place(c["id"]))))
+    groups: list[list[dict[str, Any]]] = []
+    by_key: dict[tuple[str, str], list[dict[str, Any]]] = {}
+    for c in rows:
+        if c["verdict"] == "refuted" and "truth" not in c and c["kind"] not in SET_KINDS:
+            key = (c["paper"], c["kind"])
+            if key in by_key:
+                by_key[key].append(c)
+                continue
+            by_key[key] = [c]
+            groups.append(by_key[key])
+        else:
+            groups.append([c])
+    return groups
+
+
+def corrections_tex(data: dict[str, Any], certs: dict[str, dict]) -> str:
+    """The corrections table: per erratum or group of refutations the location (linked to the
+    claim's row), what the paper prints as printed, the correction, its source and severity."""
+    groups = correction_groups(data)
+    if not groups:
+        return "No claim has the verdict \\verdict{erratum} or \\verdict{refuted}.\n"
+    cols = "Location & As printed & Correction & Source & Severity \\\\ \\midrule"
+    head = [r"{\footnotesize\setlength{\tabcolsep}{3pt}\renewcommand{\arraystretch}{1.1}",
+            r"\begin{longtable}{@{}P{2.5cm}P{4.9cm}P{6.1cm}P{1.7cm}P{1.1cm}@{}}",
+            r"\caption{Corrections, most severe first. Each location links to the claim's row, "
+            r"where the note gives the reasons.}\label{tab:corrections}\\",
+            r"\toprule " + cols + r"\endfirsthead", r"\toprule " + cols + r"\endhead",
+            r"\midrule\multicolumn{5}{r@{}}{\emph{continued}}\endfoot", r"\bottomrule\endlastfoot"]
+    body, last = [], None
+    for group in groups:
+        c = group[0]
+        sev, cert = severity(c), certs.get(c["id"])
+        if sev != last:
+            if last is not None:
+                body.append(r"\midrule")
+            body.append(rf"\multicolumn{{5}}{{@{{}}l}}{{\emph{{{SEVERITY_TEXT[sev].capitalize()}}}}}"
+                        r" \\*")
+            last = sev
+        src = SOURCE_TEXT.get(c.get("source") or "", "---")
+        who = "Huang" if c["paper"].startswith("huang") else "Sun \\& Qi"
+        loc = f"{who}: " + link(c, T.text(location_head(c)))
+        if len(group) > 1:
+            printed = list(dict.fromkeys(as_printed(m, certs.get(m["id"])) for m in group))
+            fixed = (T.text(conclusion(c["note"])) + ", in "
+                     + ", ".join(link(m, T.code(place(m["id"]))) for m in group))
+            body.append(" & ".join([loc + f" ({len(group)} claims)", "; ".join(printed),
+                                    r"\verdict{refuted}: " + fixed, T.text(src), T.text(sev)])
+                        + r" \\")
+            continue
+        if c["verdict"] == "refuted" and E.exact_sets(c, cert) is None:
+            fixed = T.text(conclusion(c["note"]))
+        else:
+            fixed = correction(c, cert)
+        body.append(" & ".join([loc, as_printed(c, cert), rf"\verdict{{{c['verdict']}}}: " + fixed,
+                                T.text(src), T.text(sev)]) + r" \\")
+    return "\n".join([*head, *body, r"\end{longtable}}", ""])
+
+
+# ------------------------------------------------------------------ counts by origin
+
+def origins_tex(data: dict[str, Any]) -> str:
+    """Claims per origin and verdict (one row per origin present); a note if none is recorded."""
+    rows: dict[str, dict[str, int]] = {}
+    for c in data["claims"]:
+        o = c.get("origin") if c.get("origin") in ORIGINS else "not recorded"
+        rows.setdefault(o, {}).setdefault(c["verdict"], 0)
+        rows[o][c["verdict"]] += 1
+    if list(rows) == ["not recorded"]:
+        return ("The verdicts file does not record the origin of the claims; all are counted "
+                "together above.\n")
+    verdicts = ("confirmed", "erratum", "refuted", "supported", "open")
+    order = [o for o in (*ORIGINS, "not recorded") if o in rows]
+    lines = [r"\begin{center}\small", r"\begin{tabular}{@{}l*{6}{r}@{}}", r"\toprule",
+             "Origin & " + " & ".join(rf"\verdict{{{v}}}" for v in verdicts) + r" & total \\",
+             r"\midrule"]
+    for o in order:
+        lines.append(T.text(o) + " & " + " & ".join(str(rows[o].get(v, 0)) for v in verdicts)
+                     + f" & {sum(rows[o].values())}" + r" \\")
+    return "\n".join([*lines, r"\bottomrule", r"\end{tabular}", r"\end{center}", ""])
+
+
+# ------------------------------------------------------------------ the exact sets
+
+def exact_sets_tex(data: dict[str, Any], certs: dict[str, dict]) -> str:
+    """One row per continuity claim: the statement's place, the printed range, the exact sets
+    (from ``truth`` or the certificate), and the verdict."""
+    rows = []
+    for c in data["claims"]:
+        sets = E.exact_sets(c, certs.get(c["id"]))
+        if sets is None:
+            continue
+        var = E.var_tex(sets.parameter)
+        rows.append(" & ".join([
+            link(c, T.text(location_head(c))), rf"$C^{{{sets.level}}}$",
+            shown(c, "published", certs.get(c["id"])),
+            rf"${var} \in {E.union_tex(sets.fails)}$" if sets.fails else "---",
+            rf"${E.compact_tex(sets.holds)}$" if sets.holds else "---",
+            rf"\verdict{{{c['verdict']}}}"]) + r" \\")
+    if not rows:
+        return ""
+    return "\n".join([
+        r"{\footnotesize\setlength{\tabcolsep}{3pt}",
+        r"\begin{longtable}{@{}P{2.4cm}lP{2.6cm}P{5.4cm}P{3.2cm}l@{}}",
+        r"\caption{Exact smoothness sets of the continuity statements: the printed range, where "
+        r"the scheme is certified not to be $C^k$ (exact ends), where $C^k$ is certified "
+        r"(ends rounded inwards).}\label{tab:exactsets}\\",
+        r"\toprule Statement & & Printed & Fails (exact) & Certified & Verdict \\ \midrule"
+        r"\endfirsthead",
+        r"\toprule Statement & & Printed & Fails (exact) & Certified & Verdict \\ \midrule\endhead",
+        r"\bottomrule\endlastfoot", *rows, r"\end{longtable}}", ""])
+
+
+# ------------------------------------------------------------------ the worked certificate
+
+def worked_tex(data: dict[str, Any], certs: dict[str, dict], proofs: Path) -> str:
+    """The appendix's worked continuity certificate: what it holds (counted from the file),
+    its sha256, and the command that re-checks its claim."""
+    claim = next((c for c in data["claims"] if c["id"] == WORKED), None) or next(
+        (c for c in data["claims"] if (certs.get(c["id"]) or {}).get("kind") == "continuity"),
+        None)
+    if claim is None or claim["id"] not in certs:
+        return "No continuity certificate is named by the verdicts.\n"
+    cert = certs[claim["id"]]
+    path = proofs / claim["certificate"].removeprefix("proofs/")
+    digest = hashlib.sha256(path.read_bytes()).hexdigest()
+    sets = E.exact_sets(claim, cert)
+    refs = cert.get("refutations") or []
+    pieces = cert.get("pieces") or []
+    search = cert.get("search") or {}
+    words = ", ".join("$T_{%s}$" % "".join(str(e) for e in r.get("word", [])) for r in refs)
+    items = [
+        (r"\texttt{mask}, \texttt{arity}, \texttt{parameter}",
+         rf"the scheme's symbol over $\mathbb{{Q}}[{E.var_tex(cert['parameter'])}]$ "
+         rf"(arity {cert['arity']}), so that the file can be read on its own"),
+        (r"\texttt{level}, \texttt{divisible}, \texttt{difference}",
+         rf"$k = {cert['level']}$; whether $\sigma_a^{{k+1}}$ divides the symbol, and the quotient "
+         r"$q_k$ with its index range, which defines the transition matrices "
+         r"$(T_e)_{ij} = q_{a i - j + e}$"),
+        (r"\texttt{pieces}, \texttt{certified}",
+         rf"{len(pieces)} parameter intervals with rational ends; on each, the integer vertices "
+         r"of a symmetric polytope (the unit ball of a norm) and, for every Bernstein "
+         r"coefficient $B$ of each $T_e$ on the interval and every vertex $v$, a basis of "
+         r"vertices in which $Bv$ has coefficients of absolute sum at most $\gamma < 1$. Since "
+         r"$T_e$ is a convex combination of its Bernstein coefficients, every $T_e$ maps the "
+         r"ball into $\gamma$ times itself on the whole interval: the joint spectral radius is "
+         r"at most $\gamma$ and the scheme is $C^k$ there. \texttt{certified} is the union of "
+         r"the intervals"),
+        (r"\texttt{refutations}",
+         rf"{len(refs)} product(s) {words}: the characteristic polynomial of $T_w$ over "
+         r"$\mathbb{Q}[\theta]$, its factors, the polynomials where an eigenvalue crosses the "
+         r"unit circle (\texttt{crossings}), their real roots as minimal polynomial and "
+         r"isolating interval (\texttt{candidates}) and, per cell between them, a rational "
+         r"sample where $\rho(T_w) > 1$: not $C^k$ on the whole cell"),
+        (r"\texttt{holder}", r"at a special value, a polytope and a scale giving bounds of the "
+         r"H\"older exponent"),
+        (r"\texttt{search}", rf"how the prover found them ({search.get('polytopes', 0)} "
+         rf"polytopes, products up to length {search.get('word_length', 0)}); no check uses it"),
+    ]
+    var = E.var_tex(sets.parameter) if sets else "t"
+    result = (rf"Together: not $C^{{{sets.level}}}$ for ${var} \in {E.union_tex(sets.fails)}$, "
+              rf"$C^{{{sets.level}}}$ on ${E.compact_tex(sets.holds)}$." if sets else "")
+    return "\n".join([
+        rf"The certificate of {link(claim, T.code(claim['id']))} "
+        rf"({T.text(location_head(claim))}: {T.text(claim['statement'])}) is the file",
+        r"\begin{quote}\small", T.code(claim["certificate"]) + r"\\",
+        rf"sha256 {{\footnotesize{T.code(digest)}}}", r"\end{quote}",
+        r"in the repository's \texttt{proofs/} folder, next to every other certificate (the "
+        r"manifest hash of the folder is in Appendix~\ref{sec:reproducibility}). It holds:",
+        r"\begin{description}\small\setlength{\itemsep}{1pt}",
+        *(rf"\item[{k}] {v}" for k, v in items), r"\end{description}",
+        result,
+        r"The checker does not search again. It rebuilds $q_k$ from the transcribed refinement "
+        r"rules and compares it, and the index range, with \texttt{difference}. For every piece "
+        r"it forms the Bernstein coefficients of each $T_e$ exactly, checks that the vertices "
+        r"span, inverts each named basis, computes every absolute sum, requires each below 1 "
+        r"and the largest equal to $\gamma$, and requires the union of the pieces to be "
+        r"\texttt{certified}. For every refutation it recomputes the characteristic "
+        r"polynomial of $T_w$ at more rational parameters than its degree, multiplies the "
+        r"factors back out, recomputes each factor's values at $\pm 1$ and its resultant with "
+        r"the circle, checks that the candidates are exactly the real roots of these crossing "
+        r"polynomials (isolating intervals, Sturm counts), and decides each cell at its "
+        r"rational sample by the Schur--Cohn test. The command",
+        r"\begin{quote}\small", T.code(f"{RECHECK} {claim['id']}"), r"\end{quote}",
+        r"re-checks one claim and prints its verdict.", ""])
