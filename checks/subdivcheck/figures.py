@@ -576,7 +576,7 @@ def failure_figure(paper: str, claim: dict[str, Any], cert: dict[str, Any],
         fname = f"{paper}-fail-{place_name(claim['id'])}-{tag}.dat"
         tables[fname] = table(simplify(pts, pts[-1][0] - pts[0][0], span, tol=0.0005))
         title = r"\varphi" + ("'" * k if k < 4 else f"^{{({k})}}")
-        panels += [rf"\nextgroupplot[title={{${title}$ at ${C.param_tex(name)} = {T.frac(v)}$ "
+        panels += [rf"\nextgroupplot[title={{${title}$ at ${C.param_tex(name)} = {decimal_tex(v)}$ "
                    rf"({verdict})}}]", rf"\addplot[limitcurve] table {{{fname}}};"]
     picture = "\n".join([
         r"\begin{tikzpicture}",
@@ -585,14 +585,24 @@ def failure_figure(paper: str, claim: dict[str, Any], cert: dict[str, Any],
         r"\end{groupplot}", r"\end{tikzpicture}"])
     caption = (rf"The derivative of order {k} of the basic limit function of "
                rf"{T.code(str(cert.get('scheme')))}, the statement being \claimref{{{claim['id']}}}: "
-               rf"left, at ${C.param_tex(name)} = {T.frac(good)}$, where $C^{{{k}}}$ is "
-               rf"certified; right, at ${C.param_tex(name)} = {T.frac(bad)}$, inside the printed "
+               rf"left, at ${C.param_tex(name)} = {decimal_tex(good)}$, where $C^{{{k}}}$ is "
+               rf"certified; right, at ${C.param_tex(name)} = {decimal_tex(bad)}$, inside the printed "
                rf"range but where $C^{{{k}}}$ is certified to fail: the divided differences "
                rf"do not converge. Drawn from the mask in {cert_names([claim.get('certificate')])} "
                rf"by iterating the refinement rule (floating point, for drawing only).")
     return Figure(f"fig:fail:{paper}:{place_name(claim['id'])}", [claim["id"]], picture,
                   caption, f"A derivative inside and outside the true range of "
                   f"{T.code(place_name(claim['id']))}", tables)
+
+
+def decimal_tex(v: Fraction) -> str:
+    """A short decimal as such (0.22), any other rational as a fraction."""
+    d = v.denominator
+    while d % 10 == 0:
+        d //= 10
+    if d == 1 and v.denominator > 1:
+        return f"{float(v):.{len(str(v.denominator)) - 1}f}"
+    return T.frac(v)
 
 
 def place_name(claim_id: str) -> str:

@@ -193,19 +193,19 @@ def write_fragments(data: dict[str, Any], verdicts: Path, proofs: Path, out: Pat
             [f for f in figures if f.label.split(":")[2] == p["id"]
              and not f.label.startswith("fig:summary:")], PAPER)
             for p in data["papers"]}
+        fragments = {"summary.tex": R.summary_tex(data), "papers-list.tex": R.papers_list_tex(data),
+                     "findings.tex": K.findings_tex(data, certs) + "".join(
+                         f.tex() for f in figures if f.label.startswith("fig:summary:")),
+                     "corrections.tex": K.corrections_tex(data, certs),
+                     "origins.tex": K.origins_tex(data), "exactsets.tex": K.exact_sets_tex(data, certs),
+                     "worked.tex": K.worked_tex(data, certs, proofs),
+                     "macros.tex": R.macros_tex(data, certs),
+                     "papers.tex": "".join(rf"\input{{claims-{p['id']}}}" + "\n"
+                                           for p in data["papers"]),
+                     "figure-notes.tex": figure_notes_tex(figures, messages + figure_messages),
+                     "reproducibility.tex": reproducibility_tex(data, verdicts, proofs), **parts}
     except ValueError as e:
         raise ReportError(str(e)) from None
-    fragments = {"summary.tex": R.summary_tex(data), "papers-list.tex": R.papers_list_tex(data),
-                 "findings.tex": K.findings_tex(data, certs) + "".join(
-                     f.tex() for f in figures if f.label.startswith("fig:summary:")),
-                 "corrections.tex": K.corrections_tex(data, certs),
-                 "origins.tex": K.origins_tex(data), "exactsets.tex": K.exact_sets_tex(data, certs),
-                 "worked.tex": K.worked_tex(data, certs, proofs),
-                 "macros.tex": R.macros_tex(data, certs),
-                 "papers.tex": "".join(rf"\input{{claims-{p['id']}}}" + "\n"
-                                       for p in data["papers"]),
-                 "figure-notes.tex": figure_notes_tex(figures, messages + figure_messages),
-                 "reproducibility.tex": reproducibility_tex(data, verdicts, proofs), **parts}
     out.mkdir(parents=True, exist_ok=True)
     for name, tex in fragments.items():
         (out / name).write_text(tex, encoding="utf-8")

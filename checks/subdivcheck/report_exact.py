@@ -19,7 +19,6 @@ from typing import Any
 from . import report_certs as C
 from . import report_tex as T
 
-DIGITS = 7  # significant digits of the decimal shown beside an algebraic number
 RATIONAL = re.compile(r"-?\d+(?:/\d+)?")
 ROOT = re.compile(r"(?:the )?root of (.+) in \[\s*(-?\d+(?:/\d+)?),\s*(-?\d+(?:/\d+)?)\s*\]")
 
@@ -32,25 +31,16 @@ def var_tex(name: str) -> str:
     return head + (f"_{{{sub}}}" if sub else "")
 
 
-def sig(v: float, digits: int = DIGITS) -> str:
-    """``v`` to ``digits`` significant digits, as a plain decimal (never an exponent)."""
-    if v == 0 or not math.isfinite(v):
-        return "0" if v == 0 else ("-" if v < 0 else "") + r"\infty"
-    places = max(0, digits - 1 - math.floor(math.log10(abs(v))))
-    return f"{v:.{places}f}"
-
-
 BRIEF_DEGREE = 6  # above this degree a compact line names the degree instead of the polynomial
 
 
 def root_words(poly: list[Fraction], lo: Fraction, hi: Fraction, var: str) -> str:
-    """A real algebraic number as math (no $): rational, one square root, or in words."""
-    if len(poly) <= 3:
-        return T.algebraic(poly, lo, hi)
-    approx = sig(T.algebraic_value(poly, lo, hi))
+    """A real algebraic number as math (no $): rational, one square root, or in words (of a
+    high degree only the degree, for a line of text)."""
     if len(poly) - 1 > BRIEF_DEGREE:
+        approx = T.sig(T.algebraic_value(poly, lo, hi))
         return rf"{approx}\ldots\text{{ (a root of degree {len(poly) - 1})}}"
-    return rf"\text{{the real root $\approx$ }}{approx}\text{{ of }}{T.poly_tex(poly, var_tex(var))}"
+    return T.algebraic(poly, lo, hi, var=var_tex(var))
 
 
 @dataclass(frozen=True)
@@ -103,13 +93,36 @@ def truth_end(end: dict[str, Any], var: str) -> End | None:
         v = Fraction(exact)
         return End(T.frac(v), float(v), closed)
     m = ROOT.fullmatch(exact)
-    if m:
-        poly = T.grammar_tex(m.group(1).replace(var, "x"), sets=False)
-        if poly is not None:
-            poly = re.sub(r"(?<![A-Za-z\\])x(?![A-Za-z])", lambda _: var_tex(var), poly)
-            words = rf"\text{{the real root $\approx$ }}{sig(float(dec))}\text{{ of }}{poly}"
-            return End(words, float(dec), closed)
+    poly = polynomial(m.group(1), var) if m else None
+    if poly is not None:
+        lo, hi = Fraction(m.group(2)), Fraction(m.group(3))
+        words = root_words(poly, lo, hi, var)
+        return End(words, float(dec), closed)
     raise ValueError(f"truth end {exact!r} is neither a rational nor 'the root of p in [l, u]'")
+
+
+TERM = re.compile(r"\s*([+-])?\s*(?:(\d+(?:/\d+)?)\s*\*?\s*)?(?:([A-Za-z]\w*)(?:\s*\*\*\s*(\d+))?)?")
+
+
+def polynomial(text: str, var: str) -> list[Fraction] | None:
+    """Ascending coefficients of a polynomial in one variable written as a sum of terms
+    ``c*var**n`` (sympy's printed form); None if the text is anything else (nothing is
+    evaluated)."""
+    coeffs: dict[int, Fraction] = {}
+    pos, text = 0, text.strip()
+    while pos < len(text):
+        m = TERM.match(text, pos)
+        sign, c, name, power = m.groups() if m else (None,) * 4
+        if not m or m.end() == pos or (c is None and name is None) or (pos and sign is None) \
+                or (name is not None and name != var):
+            return None
+        n = 0 if name is None else int(power or 1)
+        v = Fraction(c or 1) * (-1 if sign == "-" else 1)
+        coeffs[n] = coeffs.get(n, Fraction(0)) + v
+        pos = m.end()
+    if not coeffs:
+        return None
+    return [coeffs.get(i, Fraction(0)) for i in range(max(coeffs) + 1)]
 
 
 def from_truth(truth: dict[str, Any]) -> ExactSets:
@@ -164,8 +177,11 @@ def exact_sets(claim: dict[str, Any], cert: dict[str, Any] | None) -> ExactSets 
     """The claim's exact smoothness sets: the verdicts' ``truth`` if present, else derived from
     a continuity certificate; None for other claims."""
     truth = claim.get("truth")
-    if isinstance(truth, dict):
-        return from_truth(truth)
+    if truth is not None:
+        try:
+            return from_truth(truth)
+        except (KeyError, TypeError, ValueError, AttributeError) as e:
+            raise ValueError(f"claim {claim['id']}: field 'truth': {e}") from None
     if cert and cert.get("kind") == "continuity":
         return from_certificate(cert)
     return None

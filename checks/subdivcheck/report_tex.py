@@ -8,6 +8,7 @@ of math macros; what fails the check is shown literally.
 from __future__ import annotations
 
 import re
+from math import floor, isfinite, log10
 from fractions import Fraction
 from typing import Any, Iterable
 
@@ -36,7 +37,7 @@ TEXT_TOKEN = re.compile(r"\b(%s|[A-Za-z])(?:([\^_])(-?[0-9]+|[A-Za-z])|(?<=[a-z]
 
 
 # A script group: ``x^{j/2}`` or ``z^(a-1)`` (short, no nested brackets).
-SCRIPT_GROUP = re.compile(r"([A-Za-z0-9)])\^(?:\{([A-Za-z0-9+\-/*,.()=]{1,24})\}|\(([A-Za-z0-9+\-/* ]{1,16})\))")
+SCRIPT_GROUP = re.compile(r"([A-Za-z0-9)])\^(?:\{([A-Za-z0-9+\-/*,.()=]{1,24})\}|\(([A-Za-z0-9_+\-/* ]{1,16})\))")
 SPELLING = {"Hoelder": "H\u00f6lder"}
 
 
@@ -46,6 +47,9 @@ def text(s: str) -> str:
     s = re.sub(r"\s+", " ", s.replace("**", "^")).strip()
     for ascii_form, spelled in SPELLING.items():
         s = s.replace(ascii_form, spelled)
+    s = re.sub(r"(?<![A-Za-z])oo(?![A-Za-z])", "\u221e", s)  # sympy's infinity
+    s = s.replace("<=", "\u2264").replace(">=", "\u2265")
+    s = re.sub(r"([)\]]) U ([(\[])", "\\1 \u222a \\2", s)  # a union of intervals
     parts, last = [], 0
     for m in SCRIPT_GROUP.finditer(s):
         base, script = m.group(1), m.group(2) or m.group(3).replace(" ", "")
@@ -373,7 +377,8 @@ def _squarefree(n: int) -> tuple[int, int]:
     return s, f * n
 
 
-def algebraic(poly: list[Fraction], lo: Fraction, hi: Fraction, approx: str | None = None) -> str:
+def algebraic(poly: list[Fraction], lo: Fraction, hi: Fraction, approx: str | None = None,
+              var: str = "x") -> str:
     """A real algebraic number (monic minimal polynomial, isolating interval) as math (no $):
     a fraction, a closed form with one square root, or "the root of p in [lo, hi]"."""
     if len(poly) == 2:
@@ -393,16 +398,16 @@ def algebraic(poly: list[Fraction], lo: Fraction, hi: Fraction, approx: str | No
                 (f" {q}" if q != 1 else " ") + rf"\sqrt{{{f}}}"
             num = num.replace("  ", " ").strip()
             return num if den == 1 else rf"\frac{{{num}}}{{{den}}}"
-    where = rf"\text{{the root of }} {poly_tex(poly)} \text{{ in }} [{frac(lo)}, {frac(hi)}]"
-    return where + (rf" \approx {approx_digits(approx)}" if approx else "")
+    return rf"\text{{the real root }}\approx {sig(algebraic_value(poly, lo, hi))}\text{{ of }} " \
+        + poly_tex(poly, var)
 
 
-def approx_digits(approx: str, digits: int = 6) -> str:
-    """A decimal for the reader, to ``digits`` significant digits."""
-    try:
-        return f"{float(approx):.{digits}g}"
-    except ValueError:
-        return approx
+def sig(v: float, digits: int = 7) -> str:
+    """``v`` to ``digits`` significant digits, as a plain decimal (never an exponent)."""
+    if v == 0 or not isfinite(v):
+        return "0" if v == 0 else ("-" if v < 0 else "") + r"\infty"
+    places = max(0, digits - 1 - floor(log10(abs(v))))
+    return f"{v:.{places}f}"
 
 
 def decode_algebraic(data: dict[str, Any]) -> tuple[list[Fraction], Fraction, Fraction, str]:

@@ -237,8 +237,17 @@ def wrong_summary() -> str:
     return json.dumps(data)
 
 
+def bad_truth() -> str:
+    data = sample()
+    data["claims"][4]["truth"] = {"level": 0, "parameter": "t", "holds": [
+        {"lo": {"exact": "sqrt(2)", "decimal": "1.41", "closed": True},
+         "hi": {"exact": "2", "decimal": "2", "closed": True}}]}
+    return json.dumps(data)
+
+
 @pytest.mark.parametrize("verdicts, message", [
     ('{"format": "subdivcheck-verdicts/1", "claims": [', "cannot read verdicts"),
+    (bad_truth(), "claim toy2000:thm1.1: field 'truth': truth end 'sqrt(2)'"),
     (unknown_verdict(), "claims[1].verdict: 'plausible' is not one of"),
     (wrong_summary(), "summary: disagrees with the verdicts"),
     (broken_latex(), "Undefined control sequence"),

@@ -3,6 +3,7 @@ needed): what the tables and figures show is the exact value, or the text litera
 from __future__ import annotations
 
 import math
+import re
 from fractions import Fraction
 
 import pytest
@@ -54,8 +55,13 @@ def test_algebraic_numbers_as_fractions_radicals_or_roots() -> None:
     assert T.algebraic([f(-1, 4), f(-1, 2), f(1)], f(-1), f(0)) == r"\frac{1 - \sqrt{5}}{4}"
     root = T.algebraic([f(-5, 262144), f(64, 262144), f(768, 262144), f(-16384, 262144), f(1)],
                        f(0), f(1, 10), "0.0123456789")
-    assert root.startswith(r"\text{the root of } 262144x^{4} - 16384x^{3} + 768x^{2} + 64x - 5")
-    assert r"[0, \frac{1}{10}]" in root
+    words, decimal, poly = re.fullmatch(r"(\\text\{the real root \}\\approx) ([0-9.]+)"
+                                        r"\\text\{ of \} (.*)", root).groups()
+    assert poly == "262144x^{4} - 16384x^{3} + 768x^{2} + 64x - 5"
+    p = lambda x: 262144 * x**4 - 16384 * x**3 + 768 * x**2 + 64 * x - 5  # noqa: E731
+    d = Fraction(decimal)  # 7 significant digits: the root is within one unit of the last
+    unit = Fraction(1, 10 ** (len(decimal.split(".")[1])))
+    assert p(d - unit) < 0 < p(d + unit)
 
 
 def test_decimals_are_rounded_inwards() -> None:

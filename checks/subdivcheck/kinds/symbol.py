@@ -264,14 +264,16 @@ def compare_row(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome
         derived = row["degree"]
         extra = ""
         if scheme.family:
-            extra = (f" (valid for every j with j - 1 + {row['generation_offset'] + 1} >= {derived}, the generation "
-                     f"degree being j + {row['generation_offset']})")
+            off = int(row["generation_offset"])
+            j_plus = "j" + (f" {'+' if off > 0 else '-'} {abs(off)}" if off else "")
+            extra = f" (valid for every j with {j_plus} >= {derived}, the generation degree being {j_plus})"
         elif row["rises"]:
             extra = "; it rises at " + ", ".join(f"{row['free'][0]} = {v} (degree {d})" for v, d in sorted(row["rises"].items()))
         elif row["free"]:
             extra = "; for no rational value of the free parameter does it rise"
-        note = (f"Reproduction degree {derived} identically in the free parameters "
-                f"({', '.join(map(str, row.get('free', []))) or 'none'}): the order of S - 2 at z = 1 is "
+        free = ", ".join(map(str, row.get("free", [])))
+        note = (f"Reproduction degree {derived} " + (f"identically in the free parameters ({free})" if free
+                                                     else "(no free parameter)") + ": the order of S - 2 at z = 1 is "
                 f"{row['order_at_1'] + 1}" + (f", the generation degree {row['generation']}, direct refinement "
                                                f"of x^e gives {row['refinement']}" if not scheme.family else "")
                 + extra + ". Convergence is not decided here.")

@@ -1,0 +1,109 @@
+"""The report's front (key findings, corrections, exact sets, origins) on a small synthetic
+verdicts file carrying the fields of issues 11 and 12 (origin, source, severity, truth), and its
+fallbacks when they are absent (today's verdicts)."""
+from __future__ import annotations
+
+from typing import Any
+
+from subdivcheck import report_exact as E
+from subdivcheck import report_findings as K
+
+
+def claim(cid: str, verdict: str, **extra: Any) -> dict[str, Any]:
+    base = {"id": cid, "paper": cid.split(":")[0], "location": "Theorem 3, item 2",
+            "statement": "For 0 < theta < 1/4 the scheme is C^1.", "kind": "continuity",
+            "verdict": verdict, "printed": None, "published": "(0, 1/4)", "derived": None,
+            "published_tex": None, "derived_tex": None, "certificate": None, "note": "A note."}
+    return {**base, **extra}
+
+
+def end(exact: str, decimal: str, closed: bool = False) -> dict[str, Any]:
+    return {"exact": exact, "decimal": decimal, "closed": closed}
+
+
+TRUTH = {"level": 1, "parameter": "theta",
+         "holds": [{"lo": end("0", "0"), "hi": end("1/8", "0.125", True)}],
+         "fails": [{"lo": end("the root of 32*theta**3 + 4*theta - 1 in [0, 1/2]",
+                              "0.1927292500"), "hi": end("oo", "inf")}],
+         "undecided": [{"lo": end("1/8", "0.125"),
+                        "hi": end("the root of 32*theta**3 + 4*theta - 1 in [0, 1/2]",
+                                  "0.1927292500", True)}]}
+
+
+def data(*claims: dict[str, Any]) -> dict[str, Any]:
+    return {"papers": [{"id": "p", "title_en": "A paper", "title_zh": "", "authors": "A",
+                        "venue": "V"}], "claims": list(claims)}
+
+
+def test_truth_ends_are_typeset_in_words_with_their_decimal() -> None:
+    sets = E.from_truth(TRUTH)
+    fails = E.union_tex(sets.fails)
+    assert r"the real root }\approx 0.1927292" in fails  # as in the issue: 7 digits
+    assert r"32\theta^{3} + 4\theta - 1" in fails and r"\infty)" in fails
+    assert E.union_tex(sets.holds) == r"(0, \frac{1}{8}]"
+    assert E.union_tex(sets.undecided).startswith(r"(\frac{1}{8}, ") and fails.startswith("(")
+
+
+def test_a_truth_end_outside_the_grammar_is_an_error_naming_it() -> None:
+    bad = {**TRUTH, "holds": [{"lo": end("sqrt(2)/7", "0.2"), "hi": end("1", "1")}]}
+    try:
+        E.from_truth(bad)
+    except ValueError as e:
+        assert "sqrt(2)/7" in str(e)
+    else:
+        raise AssertionError("accepted an end that is neither rational nor a root")
+
+
+def test_without_truth_the_sets_come_from_the_continuity_certificate() -> None:
+    cert = {"kind": "continuity", "level": 1, "parameter": "theta",
+            "certified": [["1/100", "1/8"]],
+            "refutations": [{"candidates": [{"poly": ["-1", "5"], "interval": ["1/5", "1/5"]}],
+                             "cells": [{"refuted": False}, {"refuted": True}]}]}
+    sets = E.exact_sets(claim("p:thm3.2", "refuted"), cert)
+    assert sets is not None and sets.source == "certificate"
+    assert E.union_tex(sets.holds) == r"[\frac{1}{100}, \frac{1}{8}]"
+    assert E.union_tex(sets.fails) == r"(\frac{1}{5}, \infty)"
+
+
+def test_corrections_are_ordered_by_severity_with_their_source() -> None:
+    d = data(claim("p:a", "erratum", kind="table_row", severity="artefact", source="text",
+                   published="2", derived="3"),
+             claim("p:b", "erratum", kind="table_row", published="2", derived="3"),
+             claim("p:c", "erratum", kind="table_row", severity="misprint", source="author",
+                   published="2", derived="3"),
+             claim("p:d", "refuted", truth=TRUTH))
+    order = [g[0]["id"] for g in K.correction_groups(d)]
+    assert order == ["p:d", "p:c", "p:a", "p:b"]  # refuted (a result), misprint, artefact, none
+    tex = K.corrections_tex(d, {})
+    assert "source text (check against the printed paper)" in tex and "unclassified" in tex
+    assert "see the row" not in tex and r"\approx" in tex
+
+
+def test_refutations_without_sets_form_one_row_and_one_finding() -> None:
+    d = data(*(claim(f"p:remark1.s{i}", "refuted", kind="romani", location="Remark 1, on s",
+                     note="Refuted as an error: a relabelling; more.") for i in range(3)))
+    groups = K.correction_groups(d)
+    assert [len(g) for g in groups] == [3]
+    assert "(3 claims)" in K.corrections_tex(d, {})
+    lines = dict(K.findings(d, {}))["p"]
+    assert sum("Refuted in" in ln for ln in lines) == 1
+
+
+def test_origins_are_counted_apart_or_said_to_be_missing() -> None:
+    d = data(claim("p:a", "confirmed", origin="printed"), claim("p:b", "confirmed",
+                                                               origin="implied"),
+             claim("p:c", "refuted", origin="implied", truth=TRUTH))
+    tex = K.origins_tex(d)
+    rows = {ln.split(" & ")[0]: ln for ln in tex.splitlines() if " & " in ln}
+    assert rows["printed"].endswith(r"& 1 \\") and rows["implied"].endswith(r"& 2 \\")
+    assert "does not record" in K.origins_tex(data(claim("p:a", "confirmed")))
+
+
+def test_a_refuted_statement_is_a_key_finding_with_its_true_range() -> None:
+    d = data(claim("p:thm3.2", "refuted", truth=TRUTH), claim("p:x", "erratum",
+                                                              kind="criterion",
+                                                              severity="result",
+                                                              published="1", derived="2"))
+    lines = dict(K.findings(d, {}))["p"]
+    assert any(r"\verdict{refuted}" in ln and "0.1927292" in ln for ln in lines)
+    assert any(r"\verdict{erratum}" in ln and "printed" in ln for ln in lines)
