@@ -362,7 +362,7 @@ def jsr_figure(paper: str, scheme: str, items: list[Bounds], name: str,
         tables[low] = table(simplify([(x, y if y <= ymax + 0.5 else math.nan) for x, y in lower],
                                      xmax - xmin, ymax - ymin))
         body = [rf"\nextgroupplot[xmin={num(xmin)}, xmax={num(xmax)}, ymin={num(ymin)}, "
-                rf"ymax={num(ymax)}, ylabel={{level {level}}}]",
+                rf"ymax={num(ymax)}, ylabel={{JSR, $C^{{{level}}}$}}]",
                 rf"\draw[threshold] (axis cs:{num(xmin)},1) -- (axis cs:{num(xmax)},1);"]
         if main.words:
             body.append(rf"\addplot[lowerbound] table {{{low}}};")
@@ -385,6 +385,9 @@ def jsr_figure(paper: str, scheme: str, items: list[Bounds], name: str,
         for v in specials:
             if xmin < v < xmax:
                 body.append(vline("special", float(v), num(ymin), num(ymax)))
+                body.append(rf"\node[special label, anchor=south west] at "
+                            rf"(axis cs:{num(float(v))},{num(ymin)}) "
+                            rf"{{${C.param_tex(name)} = {T.frac(v)}$}};")
         panels += body
     legend = [r"\addlegendimage{upperbound, lvl0}\addlegendentry{upper bound $\gamma$ on a "
               r"piece}", r"\addlegendimage{lowerbound}\addlegendentry{lower bound "
@@ -598,11 +601,12 @@ def failure_figure(paper: str, claim: dict[str, Any], cert: dict[str, Any],
 def decimal_tex(v: Fraction) -> str:
     """A short decimal as such (0.22), any other rational as a fraction."""
     d = v.denominator
-    while d % 10 == 0:
-        d //= 10
-    if d == 1 and v.denominator > 1:
-        return f"{float(v):.{len(str(v.denominator)) - 1}f}"
-    return T.frac(v)
+    while d % 2 == 0 or d % 5 == 0:
+        d //= 2 if d % 2 == 0 else 5
+    if d != 1 or v.denominator == 1:
+        return T.frac(v)
+    places = next(p for p in range(1, 40) if 10 ** p % v.denominator == 0)
+    return f"{float(v):.{places}f}"
 
 
 def place_name(claim_id: str) -> str:
@@ -660,9 +664,10 @@ def family_rows(ids: list[str], certs: dict[str, dict[str, Any]],
 def overview_axis(rows: dict[int, list[Lane]], name: str, specials: list[Fraction],
                   title: str) -> tuple[str, float]:
     """One axis: x the parameter, one band per level (C^0 at the top), a lane per range."""
-    marks = [e for lanes in rows.values() for ln in lanes if ln.style == "published"
-             for span in ln.spans for e in span if e is not None]
-    marks += [float(v) for v in specials]
+    def ends(style: str) -> list[float]:
+        return [e for lanes in rows.values() for ln in lanes if ln.style == style
+                for span in ln.spans for e in span if e is not None and math.isfinite(e)]
+    marks = (ends("published") or ends("proved, lvl1")) + [float(v) for v in specials]
     xmin, xmax = plot_range(marks or [-1.0, 1.0], 0.12)
     body, y, ticks, labels = [], 0.0, [], []
     for k in sorted(rows):
@@ -706,6 +711,7 @@ OVERVIEW_LEGEND = (r"\textcolor{black}{$\vdash\!\dashv$} printed range \quad "
 def overview_figure(paper: str, scheme: str, rows: dict[int, list[Lane]], name: str,
                     specials: list[Fraction], certificates: list[str | None]) -> Figure:
     axis, _ = overview_axis(rows, name, specials, T.code(scheme))
+    certificates = [p for p in certificates if p and ("criterion" in p or p.count(".") <= 2)]
     picture = "\n".join([r"\begin{tikzpicture}", axis,
                           rf"\node[legend below] at (current axis.below south) "
                           rf"{{{OVERVIEW_LEGEND}}};", r"\end{tikzpicture}"])
@@ -764,6 +770,59 @@ def summary_figure(paper: str, families: list[tuple[str, dict[int, list[Lane]], 
                "Each family's overview figure shows the same on the parameter's own axis.")
     return Figure(f"fig:summary:{paper}:all", [], picture, caption,
                   "Summary of the continuity statements", {})
+
+
+def slice_rows(cert: dict[str, Any], published: str | None) -> dict[int, list[Lane]]:
+    """The levels of one slice of a row's convergence certificate (the slice is a continuity
+    certificate of level 0, its ``classes`` those of levels 1, 2, ...)."""
+    rows: dict[int, list[Lane]] = {}
+    for entry in [cert] + list(cert.get("classes") or []):
+        k = int(entry["level"])
+        pieces = [(float(C.fraction(lo)), float(C.fraction(hi))) for lo, hi in
+                  entry.get("certified") or []]
+        refuted = [(-math.inf if lo is None else lo, math.inf if hi is None else hi)
+                   for r in entry.get("refutations") or [] for lo, hi in C.refuted_cells(r, C.value)]
+        lanes = [Lane("proved, lvl1", "certified", pieces),
+                 Lane("refuted", "refuted", merged(refuted))]
+        if k == 0 and published is not None:
+            lanes.insert(0, Lane("published", "printed", C.published_bounds(published) or []))
+        rows[k] = lanes
+    return rows
+
+
+def rows_figure(paper: str, items: list[tuple[dict[str, Any], dict[str, Any]]]) -> Figure | None:
+    """Sun and Qi's rows with one free parameter: per row (and value of the family's index j),
+    where the row's scheme is certified C^0..C^3 and where not, against the parameter."""
+    cells, claims = [], []
+    for claim, cert in items:
+        for entry in cert.get("slices") or []:
+            if entry.get("fixed"):  # a slice of a row with several free parameters
+                continue
+            j = entry.get("j")
+            title = T.code(place_name(claim["id"]).removesuffix(".continuity")) + (
+                f", $j = {int(j)}$" if j is not None else "")
+            cells.append(overview_axis(slice_rows(entry, claim.get("published")),
+                                       str(entry.get("parameter") or "t"), [], title))
+            claims.append(claim["id"])
+    if not cells:
+        return None
+    parts, top = [r"\begin{tikzpicture}"], 0.0
+    for i in range(0, len(cells), 2):
+        pair = cells[i:i + 2]
+        for col, (axis, _) in enumerate(pair):
+            parts += [rf"\begin{{scope}}[xshift={col * 8.6:.1f}cm, yshift={-top:.2f}cm]",
+                      axis.replace("overviewaxis,", r"overviewaxis, width=0.5\textwidth, "
+                                   r"anchor=north west, at={(0,0)},", 1), r"\end{scope}"]
+        top += max(h for _, h in pair) + 1.4
+    parts += [rf"\node[legend below, anchor=north] at (current bounding box.south) "
+              rf"{{{OVERVIEW_LEGEND}}};", r"\end{tikzpicture}"]
+    caption = ("The rows of Sun and Qi's tables with one free parameter, which the paper calls "
+               "arbitrary: for each level $k$ (one band), where the row's scheme is certified "
+               "$C^k$ (JSR below 1) and where it is certified not to be ($\\rho(T_w) > 1$); "
+               "the printed range of the parameter is the whole line. Certificates: "
+               + cert_names([c.get("certificate") for c, _ in items]) + ".")
+    return Figure(f"fig:rows:{paper}:all", sorted(set(claims))[:1], "\n".join(parts), caption,
+                  "Convergence and smoothness of the rows with one free parameter", {})
 
 
 # ------------------------------------------------------------------ all figures
@@ -836,4 +895,16 @@ def make(data: dict[str, Any], certs: dict[str, dict[str, Any]]) -> tuple[list[F
             messages.append(f"{paper}/{scheme}: limit-function figure ({e!r})")
     for paper, items in families.items():
         figures.append(summary_figure(paper, items))
+    by_paper: dict[str, list[tuple[dict[str, Any], dict[str, Any]]]] = {}
+    for cid, cert in sorted(certs.items()):
+        if cert.get("kind") == "row_continuity":
+            by_paper.setdefault(claims[cid]["paper"], []).append((claims[cid], cert))
+    for paper, items in by_paper.items():
+        try:
+            fig = rows_figure(paper, items)
+        except unexpected as e:
+            messages.append(f"{paper}: row figure ({e!r})")
+            continue
+        if fig:
+            figures.append(fig)
     return figures, messages

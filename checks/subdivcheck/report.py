@@ -199,6 +199,7 @@ def write_fragments(data: dict[str, Any], verdicts: Path, proofs: Path, out: Pat
                      "corrections.tex": K.corrections_tex(data, certs),
                      "origins.tex": K.origins_tex(data), "exactsets.tex": K.exact_sets_tex(data, certs),
                      "worked.tex": K.worked_tex(data, certs, proofs),
+                     "matrices.tex": K.matrices_tex(data, certs),
                      "macros.tex": R.macros_tex(data, certs),
                      "papers.tex": "".join(rf"\input{{claims-{p['id']}}}" + "\n"
                                            for p in data["papers"]),

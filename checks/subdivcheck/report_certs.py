@@ -6,6 +6,7 @@ decides a verdict (the checker did).
 from __future__ import annotations
 
 import math
+import re
 from dataclasses import dataclass
 from fractions import Fraction
 from typing import Any, Callable
@@ -218,7 +219,10 @@ def node_float(node: T.Expr, x: float | None = None) -> float:
 
 
 def param_tex(name: str) -> str:
-    return "\\" + name if name in T.GREEK else name
+    """A parameter's name as math: ``theta`` -> ``\\theta``, ``alpha2`` -> ``\\alpha_{2}``."""
+    m = re.fullmatch(r"([A-Za-z]+?)_?(\d+)", name)
+    base, sub = (m.group(1), m.group(2)) if m else (name, "")
+    return ("\\" + base if base in T.GREEK else base) + (f"_{{{sub}}}" if sub else "")
 
 
 def decimal(v: float, up: bool, digits: int = 4) -> str:

@@ -23,14 +23,6 @@ RATIONAL = re.compile(r"-?\d+(?:/\d+)?")
 ROOT = re.compile(r"(?:the )?root of (.+) in \[\s*(-?\d+(?:/\d+)?),\s*(-?\d+(?:/\d+)?)\s*\]")
 
 
-def var_tex(name: str) -> str:
-    """A parameter's name as math: ``theta`` -> ``\\theta``, ``alpha2`` -> ``\\alpha_{2}``."""
-    m = re.fullmatch(r"([A-Za-z]+?)_?(\d+)", name)
-    base, sub = (m.group(1), m.group(2)) if m else (name, "")
-    head = "\\" + base if base in T.GREEK else base
-    return head + (f"_{{{sub}}}" if sub else "")
-
-
 BRIEF_DEGREE = 6  # above this degree a compact line names the degree instead of the polynomial
 
 
@@ -40,7 +32,7 @@ def root_words(poly: list[Fraction], lo: Fraction, hi: Fraction, var: str) -> st
     if len(poly) - 1 > BRIEF_DEGREE:
         approx = T.sig(T.algebraic_value(poly, lo, hi))
         return rf"{approx}\ldots\text{{ (a root of degree {len(poly) - 1})}}"
-    return T.algebraic(poly, lo, hi, var=var_tex(var))
+    return T.algebraic(poly, lo, hi, var=C.param_tex(var))
 
 
 @dataclass(frozen=True)
@@ -205,3 +197,32 @@ def compact_tex(spans: list[Span]) -> str:
         parts.append(("[" if s.lo and s.lo.closed else "(") + lo + ", " + hi
                      + ("]" if s.hi and s.hi.closed else ")"))
     return r" \cup ".join(parts) if parts else r"\emptyset"
+
+
+# ------------------------------------------------------------------ matrices over Q[t]
+
+def univariate_tex(coeffs: list[Any], var: str) -> str:
+    """A polynomial with rational coefficients (ascending, as strings or numbers) as math,
+    highest power first, fractions with a slash (for matrix entries): ``2\\theta + 9/16``."""
+    terms = []
+    for power in range(len(coeffs) - 1, -1, -1):
+        c = Fraction(str(coeffs[power]))
+        if c == 0:
+            continue
+        mag = abs(c)
+        head = ("" if mag == 1 and power else str(mag)) + (
+            "" if power == 0 else var if power == 1 else f"{var}^{{{power}}}")
+        terms.append(("-" if c < 0 else "+", head))
+    if not terms:
+        return "0"
+    first = ("-" if terms[0][0] == "-" else "") + terms[0][1]
+    return first + "".join(f" {sign} {body}" for sign, body in terms[1:])
+
+
+def matrix_tex(matrix: dict[str, Any], var: str) -> str:
+    """A certificate's matrix ``{"entries": rows of coefficient lists, "vars"}`` as a pmatrix
+    (math, no $)."""
+    rows = [" & ".join(univariate_tex(e, var) for e in row) for row in matrix["entries"]]
+    cols = max(len(r) for r in matrix["entries"])
+    return (r"\left(\begin{array}{@{}*{%d}{c}@{}}" % cols + r" \\ ".join(rows)
+            + r"\end{array}\right)")

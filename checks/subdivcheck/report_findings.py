@@ -11,13 +11,15 @@ from __future__ import annotations
 
 import hashlib
 import re
+from fractions import Fraction
 from pathlib import Path
 from typing import Any
 
+from . import report_certs as C
 from . import report_exact as E
 from . import report_tex as T
 from .report_tables import anchor, natural, place
-from .report_values import shown
+from .report_values import matrix_anchor, shown
 
 SEVERITIES = ("result", "misprint", "artefact", "unclassified")
 SEVERITY_TEXT = {"result": "changes a result", "misprint": "misprint", "artefact":
@@ -64,7 +66,7 @@ def location_head(claim: dict[str, Any]) -> str:
 
 def sets_line(claim: dict[str, Any], sets: E.ExactSets) -> str:
     """"C^k fails on ...; certified on ..." for one line."""
-    k, var = sets.level, E.var_tex(sets.parameter)
+    k, var = sets.level, C.param_tex(sets.parameter)
     out = []
     if sets.fails:
         out.append(rf"not $C^{{{k}}}$ for ${var} \in {E.union_tex(sets.fails)}$")
@@ -239,7 +241,7 @@ def exact_sets_tex(data: dict[str, Any], certs: dict[str, dict]) -> str:
         sets = E.exact_sets(c, certs.get(c["id"]))
         if sets is None:
             continue
-        var = E.var_tex(sets.parameter)
+        var = C.param_tex(sets.parameter)
         rows.append(" & ".join([
             link(c, T.text(location_head(c))), rf"$C^{{{sets.level}}}$",
             shown(c, "published", certs.get(c["id"])),
@@ -280,7 +282,7 @@ def worked_tex(data: dict[str, Any], certs: dict[str, dict], proofs: Path) -> st
     words = ", ".join("$T_{%s}$" % "".join(str(e) for e in r.get("word", [])) for r in refs)
     items = [
         (r"\texttt{mask}, \texttt{arity}, \texttt{parameter}",
-         rf"the scheme's symbol over $\mathbb{{Q}}[{E.var_tex(cert['parameter'])}]$ "
+         rf"the scheme's symbol over $\mathbb{{Q}}[{C.param_tex(cert['parameter'])}]$ "
          rf"(arity {cert['arity']}), so that the file can be read on its own"),
         (r"\texttt{level}, \texttt{divisible}, \texttt{difference}",
          rf"$k = {cert['level']}$; whether $\sigma_a^{{k+1}}$ divides the symbol, and the quotient "
@@ -306,7 +308,8 @@ def worked_tex(data: dict[str, Any], certs: dict[str, dict], proofs: Path) -> st
         (r"\texttt{search}", rf"how the prover found them ({search.get('polytopes', 0)} "
          rf"polytopes, products up to length {search.get('word_length', 0)}); no check uses it"),
     ]
-    var = E.var_tex(sets.parameter) if sets else "t"
+    var = C.param_tex(sets.parameter) if sets else "t"
+    example = cells_tex(refs[-1], str(cert.get("parameter") or "t")) if refs else ""
     result = (rf"Together: not $C^{{{sets.level}}}$ for ${var} \in {E.union_tex(sets.fails)}$, "
               rf"$C^{{{sets.level}}}$ on ${E.compact_tex(sets.holds)}$." if sets else "")
     return "\n".join([
@@ -318,7 +321,7 @@ def worked_tex(data: dict[str, Any], certs: dict[str, dict], proofs: Path) -> st
         r"manifest hash of the folder is in Appendix~\ref{sec:reproducibility}). It holds:",
         r"\begin{description}\small\setlength{\itemsep}{1pt}",
         *(rf"\item[{k}] {v}" for k, v in items), r"\end{description}",
-        result,
+        result, example,
         r"The checker does not search again. It rebuilds $q_k$ from the transcribed refinement "
         r"rules and compares it, and the index range, with \texttt{difference}. For every piece "
         r"it forms the Bernstein coefficients of each $T_e$ exactly, checks that the vertices "
@@ -332,3 +335,43 @@ def worked_tex(data: dict[str, Any], certs: dict[str, dict], proofs: Path) -> st
         r"rational sample by the Schur--Cohn test. The command",
         r"\begin{quote}\small", T.code(f"{RECHECK} {claim['id']}"), r"\end{quote}",
         r"re-checks one claim and prints its verdict.", ""])
+
+
+def cells_tex(refutation: dict[str, Any], name: str) -> str:
+    """The cells of one refutation: between consecutive candidates, the rational sample, the
+    decision and the number of eigenvalues of T_w outside the unit circle there."""
+    var = C.param_tex(name)
+    ends = [E.candidate_end(c, name, False) for c in refutation.get("candidates") or []]
+    rows = []
+    for i, cell in enumerate(refutation.get("cells") or []):
+        span = E.Span(ends[i - 1] if i > 0 else None, ends[i] if i < len(ends) else None)
+        rows.append(rf"${span.tex()}$ & ${T.frac(Fraction(str(cell['sample'])))}$ & "
+                    + (rf"yes, {cell.get('outside', '')} outside" if cell.get("refuted") else "no")
+                    + r" \\")
+    word = "".join(str(e) for e in refutation.get("word", []))
+    return "\n".join([
+        rf"For the product $T_{{{word}}}$ the cells of the parameter line are:",
+        r"\begin{center}\small\begin{tabular}{@{}P{9.4cm}ll@{}}\toprule",
+        rf"Cell of ${var}$ (ends: the candidates) & Sample & $\rho(T_{{{word}}}) > 1$ \\ \midrule",
+        *rows, r"\bottomrule\end{tabular}\end{center}"])
+
+
+# ------------------------------------------------------------------ the appendix of long values
+
+def matrices_tex(data: dict[str, Any], certs: dict[str, dict]) -> str:
+    """Every local matrix the certificates carry, at a readable size (the claims' rows link
+    here instead of printing them)."""
+    out = []
+    for c in data["claims"]:
+        cert = certs.get(c["id"]) or {}
+        if c["kind"] != "local_matrix" or not cert.get("matrices"):
+            continue
+        var = C.param_tex(str(cert.get("parameter") or "t"))
+        for m in cert["matrices"]:
+            n = len(m["matrix"]["entries"])
+            out += [rf"\par\medskip\noindent\hypertarget{{{matrix_anchor(c['id'], m['mark'])}}}{{}}"
+                    rf"{link(c, T.code(c['id']))}, at the {T.text(str(m['mark']))} (order {n}):",
+                    r"\begin{center}\footnotesize\setlength{\arraycolsep}{2.4pt}",
+                    rf"$\displaystyle {E.matrix_tex(m['matrix'], var)}$", r"\end{center}"]
+    return "\n".join(out) + "\n" if out else "The certificates carry no local matrix.\n"
+

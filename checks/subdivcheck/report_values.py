@@ -104,9 +104,18 @@ def row_slices_tex(cert: dict[str, Any]) -> str | None:
     return r"\newline ".join(lines) or None
 
 
+def matrix_anchor(claim_id: str, mark: str) -> str:
+    return "matrix." + claim_id.encode().hex() + "." + mark.encode().hex()
+
+
 def shown(claim: dict[str, Any], which: str, cert: dict | None) -> str:
     """The published or derived value of a claim as text-mode LaTeX."""
     tex, plain, kind = claim.get(f"{which}_tex"), claim.get(which), claim["kind"]
+    if kind == "local_matrix" and cert and cert.get("matrices"):  # in the appendix, linked
+        return ", ".join(rf"\hyperlink{{{matrix_anchor(claim['id'], m['mark'])}}}{{the "
+                         rf"{len(m['matrix']['entries'])}$\times${len(m['matrix']['entries'])} "
+                         rf"matrix at the {T.text(str(m['mark']))}}}"
+                         for m in cert["matrices"]) + r" (Appendix~\ref{sec:matrices})"
     if kind == "criterion" and which == "derived" and cert and cert.get("kind") == "criterion":
         try:
             return T.math(C.set_tex(C.criterion_set(cert)))
