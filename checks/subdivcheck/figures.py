@@ -763,7 +763,7 @@ def summary_figure(paper: str, families: list[tuple[str, dict[int, list[Lane]], 
         *body, r"\end{axis}",
         rf"\node[legend below] at (current axis.below south) {{{OVERVIEW_LEGEND}}};",
         r"\end{tikzpicture}"])
-    caption = ("Every continuity statement of the paper, its printed parameter range scaled to "
+    caption = (rf"Every continuity statement of {T.code(paper)}, its printed parameter range scaled to "
                "one length (black): where $C^k$ is certified (green), where it is certified to "
                "fail (grey) and where Huang's criterion holds (blue, above). A grey bar inside "
                "the black one is a part of the printed range where the statement is false. "

@@ -173,7 +173,7 @@ def corrections_tex(data: dict[str, Any], certs: dict[str, dict]) -> str:
         return "No claim has the verdict \\verdict{erratum} or \\verdict{refuted}.\n"
     cols = "Location & As printed & Correction & Source & Severity \\\\ \\midrule"
     head = [r"{\footnotesize\setlength{\tabcolsep}{3pt}\renewcommand{\arraystretch}{1.1}",
-            r"\begin{longtable}{@{}P{2.5cm}P{4.9cm}P{6.1cm}P{1.7cm}P{1.1cm}@{}}",
+            r"\begin{longtable}{@{}P{2.4cm}P{4.8cm}P{5.8cm}P{1.6cm}P{1.1cm}@{}}",
             r"\caption{Corrections, most severe first. Each location links to the claim's row, "
             r"where the note gives the reasons.}\label{tab:corrections}\\",
             r"\toprule " + cols + r"\endfirsthead", r"\toprule " + cols + r"\endhead",
@@ -252,7 +252,7 @@ def exact_sets_tex(data: dict[str, Any], certs: dict[str, dict]) -> str:
         return ""
     return "\n".join([
         r"{\footnotesize\setlength{\tabcolsep}{3pt}",
-        r"\begin{longtable}{@{}P{2.4cm}lP{2.6cm}P{5.4cm}P{3.2cm}l@{}}",
+        r"\begin{longtable}{@{}P{2.3cm}lP{2.5cm}P{5.2cm}P{3.1cm}l@{}}",
         r"\caption{Exact smoothness sets of the continuity statements: the printed range, where "
         r"the scheme is certified not to be $C^k$ (exact ends), where $C^k$ is certified "
         r"(ends rounded inwards).}\label{tab:exactsets}\\",

@@ -37,7 +37,7 @@ TEXT_TOKEN = re.compile(r"\b(%s|[A-Za-z])(?:([\^_])(-?[0-9]+|[A-Za-z])|(?<=[a-z]
 
 
 # A script group: ``x^{j/2}`` or ``z^(a-1)`` (short, no nested brackets).
-SCRIPT_GROUP = re.compile(r"([A-Za-z0-9)])\^(?:\{([A-Za-z0-9+\-/*,.()=]{1,24})\}|\(([A-Za-z0-9_+\-/* ]{1,16})\))")
+SCRIPT_GROUP = re.compile(r"(\b(?:%s)|[A-Za-z0-9)])\^(?:\{([A-Za-z0-9+\-/*,.()=]{1,24})\}|\(([A-Za-z0-9_+\-/* ]{1,16})\))" % "|".join(GREEK))
 SPELLING = {"Hoelder": "H\u00f6lder"}
 
 
@@ -53,6 +53,7 @@ def text(s: str) -> str:
     parts, last = [], 0
     for m in SCRIPT_GROUP.finditer(s):
         base, script = m.group(1), m.group(2) or m.group(3).replace(" ", "")
+        base = "\\" + base if base in GREEK else base
         parts += [_text(s[last:m.start()]), rf"\({base}^{{{script}}}\)"]
         last = m.end()
     return "".join(parts) + _text(s[last:])
@@ -398,7 +399,7 @@ def algebraic(poly: list[Fraction], lo: Fraction, hi: Fraction, approx: str | No
                 (f" {q}" if q != 1 else " ") + rf"\sqrt{{{f}}}"
             num = num.replace("  ", " ").strip()
             return num if den == 1 else rf"\frac{{{num}}}{{{den}}}"
-    return rf"\text{{the real root }}\approx {sig(algebraic_value(poly, lo, hi))}\text{{ of }} " \
+    return rf"\text{{the real root}}\approx {sig(algebraic_value(poly, lo, hi))}\text{{ of }} " \
         + poly_tex(poly, var)
 
 

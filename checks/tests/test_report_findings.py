@@ -38,7 +38,7 @@ def data(*claims: dict[str, Any]) -> dict[str, Any]:
 def test_truth_ends_are_typeset_in_words_with_their_decimal() -> None:
     sets = E.from_truth(TRUTH)
     fails = E.union_tex(sets.fails)
-    assert r"the real root }\approx 0.1927292" in fails  # as in the issue: 7 digits
+    assert r"the real root}\approx 0.1927292" in fails  # as in the issue: 7 digits
     assert r"32\theta^{3} + 4\theta - 1" in fails and r"\infty)" in fails
     assert E.union_tex(sets.holds) == r"(0, \frac{1}{8}]"
     assert E.union_tex(sets.undecided).startswith(r"(\frac{1}{8}, ") and fails.startswith("(")
