@@ -31,7 +31,7 @@ FORMAT = "subdivcheck-verdicts/1"
 PAPER_KEYS = ("id", "title_en", "title_zh", "authors", "venue")
 CLAIM_KEYS = ("id", "paper", "location", "statement", "kind", "verdict")
 OPTIONAL_CLAIM_KEYS = ("printed", "published", "derived", "published_tex", "derived_tex",
-                       "certificate", "note")
+                       "certificate", "note", "transcriber_note", "origin", "source", "severity")
 ROOT = Path(__file__).resolve().parents[2]
 PAPER = ROOT / "paper"
 FRAME = PAPER / "report.tex"

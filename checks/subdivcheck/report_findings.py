@@ -27,6 +27,9 @@ SEVERITY_TEXT = {"result": "changes a result", "misprint": "misprint", "artefact
 SOURCE_TEXT = {"author": "author", "text": "source text (check against the printed paper)"}
 ORIGINS = ("printed", "implied", "cited", "reconstructed", "example")
 SET_KINDS = ("continuity",)
+# Without severities in the verdicts, the errata of these kinds (a parameter set, the criterion,
+# a spectrum) are the key findings among the errata.
+RESULT_KINDS = ("criterion", "step4", "special_eigenvalues")
 WORKED = "huang2006:thm3.2"  # the worked certificate of the appendix, when the verdicts have it
 RECHECK = "PYTHONPATH=checks .venv/bin/python -m subdivcheck.verdicts --only"
 
@@ -54,7 +57,7 @@ def conclusion(note: str | None) -> str:
     """The checker's conclusion: the note's first clause (to the first "; " or sentence end),
     without the detail after a colon when that clause is long."""
     clause = re.split(r";\s|\.\s+(?=[A-Z])", " ".join((note or "").split()), maxsplit=1)[0]
-    return clause.split(": ")[0] if len(clause) > 140 else clause
+    return clause.split(": ")[0] if len(clause) > 100 else clause
 
 
 def location_head(claim: dict[str, Any]) -> str:
@@ -102,13 +105,16 @@ def findings(data: dict[str, Any], certs: dict[str, dict]) -> list[tuple[str, li
         for (kind, head), members in groups.items():
             lines.append(rf"\verdict{{refuted}} {T.text(head)}: "
                          rf"{T.text(first_sentence(members[0]['statement']))} "
-                         rf"Refuted in {grouped(members, 'claims')}.")
+                         rf"{T.text(conclusion(members[0]['note']))}, in "
+                         rf"{grouped(members, 'claims')}.")
         for c in claims:
             if re.search(r"\biff\b|if and only if", c["statement"]) and c["verdict"] != "refuted":
                 lines.append(rf"\verdict{{{c['verdict']}}} {link(c, T.text(location_head(c)))}: "
                              rf"{T.text(first_sentence(c['statement']))}")
+        classified = any("severity" in c for c in claims)
         for c in claims:
-            if c["verdict"] == "erratum" and severity(c) == "result":
+            if c["verdict"] == "erratum" and (severity(c) == "result" if classified
+                                              else c["kind"] in RESULT_KINDS):
                 lines.append(rf"\verdict{{erratum}} {link(c, T.text(location_head(c)))}: "
                              rf"printed {shown(c, 'published', certs.get(c['id']))}, "
                              rf"exact {shown(c, 'derived', certs.get(c['id']))}.")

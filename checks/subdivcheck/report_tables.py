@@ -160,6 +160,8 @@ def claim_rows(claims: list[dict[str, Any]], certs: dict[str, dict], notes: dict
             detail.append(r"\emph{Printed:} " + T.printed(c["printed"]))
         if c["note"]:
             detail.append(r"\emph{Checker:} " + T.text(c["note"]))
+        if c.get("transcriber_note"):
+            detail.append(r"\emph{Transcriber:} " + T.text(c["transcriber_note"]))
         links = [rf"\hyperlink{{note.{anchor(c['id'])}}}{{note below}}"] if c["id"] in notes \
             else []
         links += [rf"Figure~\ref{{{label}}}" for label in figure_refs.get(c["id"], [])]

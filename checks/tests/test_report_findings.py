@@ -86,7 +86,7 @@ def test_refutations_without_sets_form_one_row_and_one_finding() -> None:
     assert [len(g) for g in groups] == [3]
     assert "(3 claims)" in K.corrections_tex(d, {})
     lines = dict(K.findings(d, {}))["p"]
-    assert sum("Refuted in" in ln for ln in lines) == 1
+    assert sum("a relabelling" in ln for ln in lines) == 1  # the note's conclusion, once
 
 
 def test_origins_are_counted_apart_or_said_to_be_missing() -> None:
