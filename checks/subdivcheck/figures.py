@@ -662,8 +662,9 @@ def family_rows(ids: list[str], certs: dict[str, dict[str, Any]],
 
 
 def overview_axis(rows: dict[int, list[Lane]], name: str, specials: list[Fraction],
-                  title: str) -> tuple[str, float]:
-    """One axis: x the parameter, one band per level (C^0 at the top), a lane per range."""
+                  title: str, lane_cm: float = 0.42, lane_labels: bool = True) -> tuple[str, float]:
+    """One axis: x the parameter, one band per level (C^0 at the top), a lane per range
+    (``lane_cm`` high, labelled at the right unless ``lane_labels`` is false)."""
     def ends(style: str) -> list[float]:
         return [e for lanes in rows.values() for ln in lanes if ln.style == style
                 for span in ln.spans for e in span if e is not None and math.isfinite(e)]
@@ -681,8 +682,9 @@ def overview_axis(rows: dict[int, list[Lane]], name: str, specials: list[Fractio
                 if x0 <= x1:
                     body.append(rf"\draw[{ln.style}] (axis cs:{num(x0)},{num(y)}) -- "
                                 rf"(axis cs:{num(x1)},{num(y)});")
-            body.append(rf"\node[lane label] at ({{rel axis cs:1,0}} |- {{axis cs:0,{num(y)}}}) "
-                        rf"{{{ln.label}}};")
+            if lane_labels:
+                body.append(rf"\node[lane label] at ({{rel axis cs:1,0}} |- {{axis cs:0,{num(y)}}}) "
+                            rf"{{{ln.label}}};")
         ticks.append((top + y + 1) / 2)
         labels.append(f"$C^{{{k}}}$")
         y += 1
@@ -693,7 +695,7 @@ def overview_axis(rows: dict[int, list[Lane]], name: str, specials: list[Fractio
             body.append(vline("special", float(v), "0", num(y)))
             body.append(rf"\node[special label, anchor=south] at (axis cs:{num(float(v))},-0.6) "
                         rf"{{${C.param_tex(name)} = {T.frac(v)}$}};")
-    height = 0.42 * y + 1.2
+    height = lane_cm * y + 1.2
     head = (rf"\begin{{axis}}[overviewaxis, height={height:.2f}cm, xmin={num(xmin)}, "
             rf"xmax={num(xmax)}, ymin=-0.6, ymax={num(y)}, y dir=reverse, "
             rf"ytick={{{','.join(num(t) for t in ticks)}}}, yticklabels={{{','.join(labels)}}}, "
@@ -772,7 +774,7 @@ def summary_figure(paper: str, families: list[tuple[str, dict[int, list[Lane]], 
                   "Summary of the continuity statements", {})
 
 
-def slice_rows(cert: dict[str, Any], published: str | None) -> dict[int, list[Lane]]:
+def slice_rows(cert: dict[str, Any]) -> dict[int, list[Lane]]:
     """The levels of one slice of a row's convergence certificate (the slice is a continuity
     certificate of level 0, its ``classes`` those of levels 1, 2, ...)."""
     rows: dict[int, list[Lane]] = {}
@@ -782,11 +784,8 @@ def slice_rows(cert: dict[str, Any], published: str | None) -> dict[int, list[La
                   entry.get("certified") or []]
         refuted = [(-math.inf if lo is None else lo, math.inf if hi is None else hi)
                    for r in entry.get("refutations") or [] for lo, hi in C.refuted_cells(r, C.value)]
-        lanes = [Lane("proved, lvl1", "certified", pieces),
-                 Lane("refuted", "refuted", merged(refuted))]
-        if k == 0 and published is not None:
-            lanes.insert(0, Lane("published", "printed", C.published_bounds(published) or []))
-        rows[k] = lanes
+        rows[k] = [Lane("proved, lvl1", "certified", pieces),
+                   Lane("refuted", "refuted", merged(refuted))]
     return rows
 
 
@@ -801,8 +800,8 @@ def rows_figure(paper: str, items: list[tuple[dict[str, Any], dict[str, Any]]]) 
             j = entry.get("j")
             title = T.code(place_name(claim["id"]).removesuffix(".continuity")) + (
                 f", $j = {int(j)}$" if j is not None else "")
-            cells.append(overview_axis(slice_rows(entry, claim.get("published")),
-                                       str(entry.get("parameter") or "t"), [], title))
+            cells.append(overview_axis(slice_rows(entry), str(entry.get("parameter") or "t"),
+                                       [], title, lane_cm=0.25, lane_labels=False))
             claims.append(claim["id"])
     if not cells:
         return None
@@ -813,13 +812,14 @@ def rows_figure(paper: str, items: list[tuple[dict[str, Any], dict[str, Any]]]) 
             parts += [rf"\begin{{scope}}[xshift={col * 8.6:.1f}cm, yshift={-top:.2f}cm]",
                       axis.replace("overviewaxis,", r"overviewaxis, width=0.5\textwidth, "
                                    r"anchor=north west, at={(0,0)},", 1), r"\end{scope}"]
-        top += max(h for _, h in pair) + 1.4
+        top += max(h for _, h in pair) + 1.2
     parts += [rf"\node[legend below, anchor=north] at (current bounding box.south) "
               rf"{{{OVERVIEW_LEGEND}}};", r"\end{tikzpicture}"]
     caption = ("The rows of Sun and Qi's tables with one free parameter, which the paper calls "
                "arbitrary: for each level $k$ (one band), where the row's scheme is certified "
-               "$C^k$ (JSR below 1) and where it is certified not to be ($\\rho(T_w) > 1$); "
-               "the printed range of the parameter is the whole line. Certificates: "
+               "$C^k$ (JSR below 1, the upper lane of a band) and where it is certified not to "
+               "be ($\\rho(T_w) > 1$, the lower lane); the paper prints the whole line as the "
+               "parameter's range. Certificates: "
                + cert_names([c.get("certificate") for c, _ in items]) + ".")
     return Figure(f"fig:rows:{paper}:all", sorted(set(claims))[:1], "\n".join(parts), caption,
                   "Convergence and smoothness of the rows with one free parameter", {})

@@ -179,7 +179,7 @@ def corrections_tex(data: dict[str, Any], certs: dict[str, dict]) -> str:
         return "No claim has the verdict \\verdict{erratum} or \\verdict{refuted}.\n"
     cols = "Location & As printed & Correction & Source & Severity \\\\ \\midrule"
     head = [r"{\footnotesize\setlength{\tabcolsep}{3pt}\renewcommand{\arraystretch}{1.1}",
-            r"\begin{longtable}{@{}P{2.4cm}P{4.8cm}P{5.8cm}P{1.6cm}P{1.1cm}@{}}",
+            r"\begin{longtable}{@{}P{2.4cm}P{4.8cm}P{5.5cm}P{1.6cm}P{1.4cm}@{}}",
             r"\caption{Corrections, most severe first. Each location links to the claim's row, "
             r"where the note gives the reasons.}\label{tab:corrections}\\",
             r"\toprule " + cols + r"\endfirsthead", r"\toprule " + cols + r"\endhead",
