@@ -133,6 +133,15 @@ def candidate_end(cand: dict[str, Any], var: str, closed: bool) -> End:
     return End(root_words(poly, lo, hi, var), C.value(cand), closed)
 
 
+def brief_end(cand: dict[str, Any], closed: bool) -> End:
+    """A candidate for a narrow column: exact when rational or quadratic, else its decimal
+    (seven digits) followed by dots; the exact form is in the certificate."""
+    poly, lo, hi, _ = T.decode_algebraic(cand)
+    tex = T.algebraic(poly, lo, hi) if len(poly) <= 3 else \
+        T.sig(T.algebraic_value(poly, lo, hi)) + r"\ldots"
+    return End(tex, C.value(cand), closed)
+
+
 def rational_end(v: Fraction, closed: bool) -> End:
     """A rational end of a certified piece; long fractions as a decimal rounded inwards is the
     table's business, here the exact value."""

@@ -239,33 +239,52 @@ def origins_tex(data: dict[str, Any]) -> str:
 
 # ------------------------------------------------------------------ the exact sets
 
+def criterion_tex(claim: dict[str, Any], certs: dict[str, dict]) -> str:
+    """The exact set where Huang's criterion holds, from the claim's ``.criterion`` twin."""
+    cert = certs.get(claim["id"] + ".criterion")
+    if not cert or cert.get("kind") != "criterion":
+        return "---"
+    spans = [E.Span(None if lo is None else E.brief_end(lo, lo is hi),
+                    None if hi is None else E.brief_end(hi, lo is hi))
+             for lo, hi in C.criterion_set(cert)]
+    return "$" + E.union_tex(spans) + "$"
+
+
 def exact_sets_tex(data: dict[str, Any], certs: dict[str, dict]) -> str:
-    """One row per continuity claim: the statement's place, the printed range, the exact sets
-    (from ``truth`` or the certificate), and the verdict."""
-    rows = []
+    """Per scheme family (a heading row pointing to its overview figure), one row per
+    continuity claim: the printed range, Huang's criterion set, where the scheme is certified
+    not to be C^k (exact ends, from ``truth`` or the certificate), where C^k is certified."""
+    families: dict[tuple[str, str], list[str]] = {}
     for c in data["claims"]:
         sets = E.exact_sets(c, certs.get(c["id"]))
         if sets is None:
             continue
+        scheme = str((certs.get(c["id"]) or {}).get("scheme") or "")
         var = C.param_tex(sets.parameter)
-        rows.append(" & ".join([
-            link(c, T.text(location_head(c))), rf"$C^{{{sets.level}}}$",
-            shown(c, "published", certs.get(c["id"])),
+        families.setdefault((c["paper"], scheme), []).append(" & ".join([
+            link(c, T.text(location_head(c))) + rf" ($C^{{{sets.level}}}$)",
+            shown(c, "published", certs.get(c["id"])), criterion_tex(c, certs),
             rf"${var} \in {E.union_tex(sets.fails)}$" if sets.fails else "---",
             rf"${E.compact_tex(sets.holds)}$" if sets.holds else "---",
             rf"\verdict{{{c['verdict']}}}"]) + r" \\")
-    if not rows:
+    if not families:
         return ""
+    rows = []
+    for (paper, scheme), lines in families.items():
+        figure = (rf", Figure~\ref{{fig:overview:{paper}:{scheme}}}" if scheme else "")
+        rows += [rf"\multicolumn{{6}}{{@{{}}l}}{{\emph{{{T.code(scheme or paper)}}}{figure}}} \\*",
+                 *lines, r"\addlinespace"]
+    head = (r"\toprule Statement & Printed & Huang's criterion & Fails (exact) & Certified & "
+            r"Verdict \\ \midrule")
     return "\n".join([
         r"{\footnotesize\setlength{\tabcolsep}{3pt}",
-        r"\begin{longtable}{@{}P{2.3cm}lP{2.5cm}P{5.2cm}P{3.1cm}l@{}}",
-        r"\caption{Exact smoothness sets of the continuity statements: the printed range, where "
-        r"the scheme is certified not to be $C^k$ (exact ends), where $C^k$ is certified "
-        r"(ends rounded inwards).}\label{tab:exactsets}\\",
-        r"\toprule Statement & & Printed & Fails (exact) & Certified & Verdict \\ \midrule"
-        r"\endfirsthead",
-        r"\toprule Statement & & Printed & Fails (exact) & Certified & Verdict \\ \midrule\endhead",
-        r"\bottomrule\endlastfoot", *rows, r"\end{longtable}}", ""])
+        r"\begin{longtable}{@{}P{2.3cm}P{2.2cm}P{2.8cm}P{4.0cm}P{3.0cm}l@{}}",
+        r"\caption{Exact smoothness sets of the continuity statements, by scheme family: the "
+        r"printed range, the exact set where Huang's criterion (Step 4) holds, where the scheme "
+        r"is certified not to be $C^k$ (exact ends), and where $C^k$ is certified (ends rounded "
+        r"inwards).}\label{tab:exactsets}\\",
+        head + r"\endfirsthead", head + r"\endhead", r"\bottomrule\endlastfoot",
+        *rows, r"\end{longtable}}", ""])
 
 
 # ------------------------------------------------------------------ the worked certificate
