@@ -601,11 +601,69 @@ def expr_tex(node: Expr, parent: int = 0) -> str:
         op == "neg" and parent >= 2) else out
 
 
+def symbols(node: Expr) -> set[str]:
+    return ({node.value} if node.op == "sym" else set()).union(*(symbols(a) for a in node.args
+                                                                 if isinstance(a, Expr)))
+
+
+def coefficients(node: Expr) -> list[Fraction] | None:
+    """Ascending coefficients of a display tree that is a polynomial in (at most) one name with
+    rational coefficients; None otherwise (a tree of the grammar, not code: nothing is run)."""
+    if len(symbols(node)) > 1:
+        return None
+
+    def mul(p: list[Fraction], q: list[Fraction]) -> list[Fraction]:
+        out = [Fraction(0)] * (len(p) + len(q) - 1)
+        for i, a in enumerate(p):
+            for j, b in enumerate(q):
+                out[i + j] += a * b
+        return out
+
+    def walk(n: Expr) -> list[Fraction] | None:
+        args = [walk(a) for a in n.args] if n.op in ("add", "sub", "mul", "neg", "pow", "div") \
+            else []
+        if any(a is None for a in args):
+            return None
+        if n.op == "num":
+            return [Fraction(n.value)]
+        if n.op == "sym":
+            return [Fraction(0), Fraction(1)]
+        if n.op in ("add", "sub"):
+            p, q = args
+            q = q if n.op == "add" else [-c for c in q]
+            size = max(len(p), len(q))
+            return [(p[i] if i < len(p) else 0) + (q[i] if i < len(q) else 0) for i in range(size)]
+        if n.op == "neg":
+            return [-c for c in args[0]]
+        if n.op == "mul":
+            return mul(*args)
+        if n.op == "div" and len(args[1]) == 1 and args[1][0] != 0:
+            return [c / args[1][0] for c in args[0]]
+        if n.op == "pow" and len(args[1]) == 1 and args[1][0].denominator == 1 \
+                and 0 <= args[1][0] <= 64:
+            out = [Fraction(1)]
+            for _ in range(int(args[1][0])):
+                out = mul(out, args[0])
+            return out
+        return None
+    out = walk(node)
+    while out and len(out) > 1 and out[-1] == 0:
+        out.pop()
+    return out
+
+
 def call_tex(node: Expr) -> str:
     name, args = node.value, node.args
     if name == "sqrt" and len(args) == 1:
         return r"\sqrt{%s}" % expr_tex(args[0])
     if name == "root" and len(args) == 3:
+        poly, lo, hi = coefficients(args[0]), coefficients(args[1]), coefficients(args[2])
+        def at(x: Fraction) -> Fraction:
+            return sum((c * x**i for i, c in enumerate(poly or [])), Fraction(0))
+        if poly and lo is not None and hi is not None and len(lo) == len(hi) == 1 \
+                and at(lo[0]) * at(hi[0]) < 0:  # a sign change: the decimal is that root's
+            var = next(iter(symbols(args[0])), "x")
+            return algebraic(poly, lo[0], hi[0], var="\\" + var if var in GREEK else var)
         return r"\text{the root of }%s\text{ in }[%s, %s]" % tuple(expr_tex(a) for a in args)
     if name in ("binomial", "binom") and len(args) == 2:
         return r"\binom{%s}{%s}" % (expr_tex(args[0]), expr_tex(args[1]))

@@ -9,6 +9,8 @@ grammar. Whatever does not have the expected shape is shown as the checker wrote
 """
 from __future__ import annotations
 
+import re
+
 from typing import Any, Callable
 
 from . import report_certs as C
@@ -111,6 +113,11 @@ def matrix_anchor(claim_id: str, mark: str) -> str:
 def shown(claim: dict[str, Any], which: str, cert: dict | None) -> str:
     """The published or derived value of a claim as text-mode LaTeX."""
     tex, plain, kind = claim.get(f"{which}_tex"), claim.get(which), claim["kind"]
+    romani = re.fullmatch(r"\[(.+), (True|False)\]", plain or "") if kind == "romani" else None
+    if romani:  # the checker's pair (missing factor, in error) of Remark 1, in words
+        factor = T.grammar_tex(romani.group(1), sets=False) or T.text(romani.group(1))
+        return (rf"Romani's $d_k$ lacks ${factor}$ in each factor; "
+                + ("in error" if romani.group(2) == "True" else "not in error"))
     if kind == "local_matrix" and cert and cert.get("matrices"):  # in the appendix, linked
         return ", ".join(rf"\hyperlink{{{matrix_anchor(claim['id'], m['mark'])}}}{{the "
                          rf"{len(m['matrix']['entries'])}$\times${len(m['matrix']['entries'])} "

@@ -98,3 +98,14 @@ def test_checker_lists_are_labelled_by_kind() -> None:
              "published": "[3, 1/8, z**4]"}
     shown = V.shown(claim, "published", None)
     assert "k = 3" in shown and r"d_{3}(z) = z^{4}" in shown
+
+
+def test_a_printed_root_is_typeset_from_its_polynomial_when_the_interval_isolates_it() -> None:
+    assert T.grammar_tex("(0, root(x^2 - 2, 0, 2))") == r"(0, \sqrt{2})"
+    assert "the root of" in T.grammar_tex("root(x^2 - 1, -2, 2)")  # no sign change: as printed
+
+
+def test_remark1_pair_in_words() -> None:
+    claim = {"id": "p:remark1.s", "kind": "romani", "published": "[z**2, True]",
+             "published_tex": None}
+    assert V.shown(claim, "published", None) == r"Romani's $d_k$ lacks $z^{2}$ in each factor; in error"
