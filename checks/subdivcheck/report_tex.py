@@ -39,6 +39,7 @@ TEXT_TOKEN = re.compile(r"\b(%s|[A-Za-z])(?:([\^_])(-?[0-9]+|[A-Za-z])|(?<=[a-z]
 # A script group: ``x^{j/2}`` or ``z^(a-1)`` (short, no nested brackets).
 SCRIPT_GROUP = re.compile(r"(\b(?:%s)|[A-Za-z0-9)])\^(?:\{([A-Za-z0-9+\-/*,.()=]{1,24})\}|\(([A-Za-z0-9_+\-/* ]{1,16})\))" % "|".join(GREEK))
 SPELLING = {"Hoelder": "H\u00f6lder"}
+TEXT_SPECIAL = re.compile(SCRIPT_GROUP.pattern + r"|\\([A-Za-z]+)(?![A-Za-z])")
 
 
 def text(s: str) -> str:
@@ -51,10 +52,15 @@ def text(s: str) -> str:
     s = s.replace("<=", "\u2264").replace(">=", "\u2265")
     s = re.sub(r"([)\]]) U ([(\[])", "\\1 \u222a \\2", s)  # a union of intervals
     parts, last = [], 0
-    for m in SCRIPT_GROUP.finditer(s):
-        base, script = m.group(1), m.group(2) or m.group(3).replace(" ", "")
-        base = "\\" + base if base in GREEK else base
-        parts += [_text(s[last:m.start()]), rf"\({base}^{{{script}}}\)"]
+    for m in TEXT_SPECIAL.finditer(s):
+        if m.group(4) is not None:  # a TeX symbol in prose (\lceil, \alpha): set as math
+            if MACROS.get(m.group(4)) != 0 or m.group(4) in ("left", "right", "displaystyle"):
+                continue
+            parts += [_text(s[last:m.start()]), rf"\(\{m.group(4)}\)"]
+        else:
+            base, script = m.group(1), m.group(2) or m.group(3).replace(" ", "")
+            base = "\\" + base if base in GREEK else base
+            parts += [_text(s[last:m.start()]), rf"\({base}^{{{script}}}\)"]
         last = m.end()
     return "".join(parts) + _text(s[last:])
 
