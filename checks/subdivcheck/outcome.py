@@ -32,6 +32,29 @@ def show(value: Any) -> str:
                       order="lex")
 
 
+def prose(value: Any) -> str:
+    """Readable text of an exact value for a note: sets as unions of intervals, "the empty set",
+    equations as ``lhs = rhs``, other real roots as "(root of p near d)"."""
+    if isinstance(value, (list, tuple)):
+        return "[" + ", ".join(prose(v) for v in value) + "]"
+    v = value if isinstance(value, sympy.Basic) else sympy.sympify(value)
+    if v is sympy.S.EmptySet:
+        return "the empty set"
+    if isinstance(v, sympy.Union):
+        return " U ".join(prose(a) for a in v.args)
+    if isinstance(v, sympy.Interval):
+        return ("(" if v.left_open else "[") + prose(v.start) + ", " + prose(v.end) + \
+            (")" if v.right_open else "]")
+    if isinstance(v, sympy.FiniteSet):
+        return "{" + ", ".join(prose(a) for a in v.args) + "}"
+    if isinstance(v, sympy.Eq):
+        return f"{prose(v.lhs)} = {prose(v.rhs)}"
+    text = show(v)
+    for r in sorted(v.atoms(sympy.CRootOf), key=show):
+        text = text.replace(show(r), f"(root of {show(r.expr)} near {sympy.N(r, 10)})")
+    return text
+
+
 def tex(value: Any) -> str:
     """LaTeX (math mode) of an exact value; lists as ``[...]``, matrices as small matrices."""
     if isinstance(value, (list, tuple)):

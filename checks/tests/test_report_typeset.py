@@ -109,3 +109,16 @@ def test_remark1_pair_in_words() -> None:
     claim = {"id": "p:remark1.s", "kind": "romani", "published": "[z**2, True]",
              "published_tex": None}
     assert V.shown(claim, "published", None) == r"Romani's $d_k$ lacks $z^{2}$ in each factor; in error"
+
+
+def test_notes_print_sets_and_equations_readably() -> None:
+    import sympy
+
+    from subdivcheck.outcome import prose
+    x = sympy.Symbol("x")
+    assert prose(sympy.Interval.open(-sympy.Rational(1, 2), 1)) == "(-1/2, 1)"
+    assert prose(sympy.EmptySet) == "the empty set"
+    assert prose(sympy.Union(sympy.Interval(0, 1), sympy.Interval.Lopen(2, 3))) == "[0, 1] U (2, 3]"
+    assert prose([sympy.Eq(x - 2, 0)]) == "[x - 2 = 0]"
+    root = prose(sympy.CRootOf(x**3 - 2, 0))  # 2^(1/3) = 1.259921049...
+    assert root.startswith("(root of x**3 - 2 near 1.2599210")

@@ -15,7 +15,7 @@ import sympy
 from .. import exact
 from ..exact import Algebraic, roots_inside
 from ..local import at, verify_charpoly
-from ..outcome import Outcome, decide, equals_algebraic, parse_constant, published_rational, require, show, tex
+from ..outcome import Outcome, decide, equals_algebraic, parse_constant, published_rational, prose, require, show, tex
 from ..transcription import Claim, SchemeEntry, TranscriptionError
 from .factorization import analyse
 from .structure import local_matrices, rebuild
@@ -207,7 +207,7 @@ def compare(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome:
            else f"{len(certificate['points'])} isolated parameter values decided exactly")
     outcome = decide(claim, equal, claim.published["set"], derived_set,
                      f"Step 4 at level {level}: {how}; endpoints compared exactly.",
-                     f"Step 4 at level {level} holds exactly on {show(derived_set)}, not on the printed set "
+                     f"Step 4 at level {level} holds exactly on {prose(derived_set)}, not on the printed set "
                      f"({how}).")
     return Outcome(outcome.verdict, str(claim.published["set"]), show(derived_set),
                    _set_tex(published), tex(derived_set), outcome.note)

@@ -11,7 +11,7 @@ import sympy
 
 from .. import exact
 from ..local import at
-from ..outcome import Outcome, decide, require, show
+from ..outcome import Outcome, decide, prose, require, show
 from ..transcription import Claim, SchemeEntry, TranscriptionError, expression
 from .formula import formula
 from . import criterion
@@ -46,7 +46,7 @@ def compare_step4(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outco
     consistent = criterion.same_set(applied, by_radius[printed_radius])
     reproduces_j = criterion.same_set(applied, with_j)
     note_sets = (f"At j = {level} (k = {generic.k}, a = {a}) Step 4 with the bound 1/a^k = {bound_k} holds exactly on "
-                 f"{show(criterion.describe(with_k))}, with 1/a^j = {bound_j} on {show(criterion.describe(with_j))}; "
+                 f"{prose(criterion.describe(with_k))}, with 1/a^j = {bound_j} on {prose(criterion.describe(with_j))}; "
                  f"the paper's own result at this level is {claim.published['set']}.")
     if consistent or bound_k == bound_j:
         return decide(claim, True, [form, claim.published["set"]], [form, printed_set], note_sets, "")
@@ -56,7 +56,7 @@ def compare_step4(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outco
                                   "variable j (the same slip is in both displays of Step 4)." if reproduces_j else
                                   " Neither bound reproduces the paper's result."))
     return Outcome(outcome.verdict, f"|lambda_i| < {show(form)} (set at j = {level}: {claim.published['set']})",
-                   f"|lambda_i| < 1/a^j (with 1/a^k the set would be {show(printed_set)})",
+                   f"|lambda_i| < 1/a^j (with 1/a^k the set would be {prose(printed_set)})",
                    r"|\lambda_i| < " + sympy.latex(form), r"|\lambda_i| < 1/a^j", outcome.note)
 
 

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import sympy
 
-from ..outcome import Outcome, decide_text, require, show
+from ..outcome import Outcome, decide_text, prose, require, show
 from ..transcription import Claim, SchemeEntry, TranscriptionError, expression
 from .symbol import sparse
 
@@ -181,7 +181,7 @@ def compare(claim: Claim, scheme: SchemeEntry | None, certificate: dict) -> Outc
         extra = [show(p) for p in printed if not in_radical(equations, p)]
         return decide_text(claim, same_variety, claim.published["equations"], derived,
                       f"Equivalent to S(1) = 2, S^(n)(1) = 0 (n = 1..{degree}) for case i = {case}: {how}. "
-                      f"Conditions on a alone: {show([sympy.Eq(c, 0) for c in conditions])}.",
+                      f"Conditions on a alone: {prose([sympy.Eq(c, 0) for c in conditions])}.",
                       "Not equivalent to the system: " + (f"not implied by the printed conditions: {missing}; " if missing else "")
                       + (f"printed but not implied by the system: {extra}" if extra else ""))
     if mode == "line":
