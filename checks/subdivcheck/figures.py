@@ -242,7 +242,7 @@ def eigen_figure(paper: str, scheme: str, levels: list[C.Level], cert: dict[str,
             if x0 < v < x1:
                 out.append(vline("special", float(v), num(ymin), num(ymax)))
                 out.append(rf"\node[special label] at (axis cs:{num(float(v))},{num(ymax)}) "
-                           rf"{{${C.param_tex(name)} = {T.frac(v)}$}};")
+                           rf"{{${C.param_tex(name)} = {slash(v)}$}};")
         return out
     ticks = ",".join(num(a ** -j) for j in range(top + 2))
     labels = ",".join("$%s$" % threshold_tex(a, j) for j in range(top + 2))
@@ -387,7 +387,7 @@ def jsr_figure(paper: str, scheme: str, items: list[Bounds], name: str,
                 body.append(vline("special", float(v), num(ymin), num(ymax)))
                 body.append(rf"\node[special label, anchor=south west] at "
                             rf"(axis cs:{num(float(v))},{num(ymin)}) "
-                            rf"{{${C.param_tex(name)} = {T.frac(v)}$}};")
+                            rf"{{${C.param_tex(name)} = {slash(v)}$}};")
         panels += body
     legend = [r"\addlegendimage{upperbound, lvl0}\addlegendentry{upper bound $\gamma$ on a "
               r"piece}", r"\addlegendimage{lowerbound}\addlegendentry{lower bound "
@@ -598,13 +598,18 @@ def failure_figure(paper: str, claim: dict[str, Any], cert: dict[str, Any],
                   f"{T.code(place_name(claim['id']))}", tables)
 
 
+def slash(v: Fraction) -> str:
+    """A rational for a small label: 3/256 (a stacked fraction would be set below 6 pt)."""
+    return str(v.numerator) if v.denominator == 1 else f"{v.numerator}/{v.denominator}"
+
+
 def decimal_tex(v: Fraction) -> str:
     """A short decimal as such (0.22), any other rational as a fraction."""
     d = v.denominator
     while d % 2 == 0 or d % 5 == 0:
         d //= 2 if d % 2 == 0 else 5
     if d != 1 or v.denominator == 1:
-        return T.frac(v)
+        return slash(v)
     places = next(p for p in range(1, 40) if 10 ** p % v.denominator == 0)
     return f"{float(v):.{places}f}"
 
@@ -694,7 +699,7 @@ def overview_axis(rows: dict[int, list[Lane]], name: str, specials: list[Fractio
         if xmin < v < xmax:
             body.append(vline("special", float(v), "0", num(y)))
             body.append(rf"\node[special label, anchor=south] at (axis cs:{num(float(v))},-0.6) "
-                        rf"{{${C.param_tex(name)} = {T.frac(v)}$}};")
+                        rf"{{${C.param_tex(name)} = {slash(v)}$}};")
     height = lane_cm * y + 1.2
     head = (rf"\begin{{axis}}[overviewaxis, height={height:.2f}cm, xmin={num(xmin)}, "
             rf"xmax={num(xmax)}, ymin=-0.6, ymax={num(y)}, y dir=reverse, "
