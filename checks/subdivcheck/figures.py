@@ -763,12 +763,12 @@ def summary_figure(paper: str, families: list[tuple[str, dict[int, list[Lane]], 
                       for cid, scheme, k, *_ in rows)
     picture = "\n".join([
         r"\begin{tikzpicture}",
-        rf"\begin{{axis}}[overviewaxis, width=0.62\textwidth, height={0.5 * y + 1.6:.2f}cm, "
+        rf"\begin{{axis}}[overviewaxis, width=0.5\textwidth, height={0.4 * y + 1.6:.2f}cm, "
         rf"xmin=-0.03, xmax=1.03, ymin=0.4, ymax={y + 0.6}, y dir=reverse, ytick={{{ticks}}}, "
         rf"yticklabels={{{labels}}}, ylabel={{}}, xtick={{0,0.25,0.5,0.75,1}}, "
         rf"xticklabels={{lower end,,middle,,upper end}}, xlabel={{the printed range}}]",
         *body, r"\end{axis}",
-        rf"\node[legend below] at (current axis.below south) {{{OVERVIEW_LEGEND}}};",
+        rf"\node[legend below] at (current bounding box.south) {{{OVERVIEW_LEGEND}}};",
         r"\end{tikzpicture}"])
     caption = (rf"Every continuity statement of {T.code(paper)}, its printed parameter range scaled to "
                "one length (black): where $C^k$ is certified (green), where it is certified to "
