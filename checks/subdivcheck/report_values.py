@@ -118,6 +118,10 @@ def shown(claim: dict[str, Any], which: str, cert: dict | None) -> str:
         factor = T.grammar_tex(romani.group(1), sets=False) or T.text(romani.group(1))
         return (rf"Romani's $d_k$ lacks ${factor}$ in each factor; "
                 + ("in error" if romani.group(2) == "True" else "not in error"))
+    degrees = re.fullmatch(r"test (\d+), refinement (\d+)", plain or "") if kind == "lemma" else None
+    if degrees:  # the checker's pair of reproduction degrees (the lemma's test, refinement)
+        return (f"degree {degrees.group(1)} by the lemma's test, {degrees.group(2)} by direct "
+                "refinement")
     if kind == "local_matrix" and cert and cert.get("matrices"):  # in the appendix, linked
         return ", ".join(rf"\hyperlink{{{matrix_anchor(claim['id'], m['mark'])}}}{{the "
                          rf"{len(m['matrix']['entries'])}$\times${len(m['matrix']['entries'])} "

@@ -122,3 +122,8 @@ def test_notes_print_sets_and_equations_readably() -> None:
     assert prose([sympy.Eq(x - 2, 0)]) == "[x - 2 = 0]"
     root = prose(sympy.CRootOf(x**3 - 2, 0))  # 2^(1/3) = 1.259921049...
     assert root.startswith("(root of x**3 - 2 near 1.2599210")
+
+
+def test_lemma_degrees_in_words() -> None:
+    claim = {"id": "p:lemma1", "kind": "lemma", "derived": "test 3, refinement 1", "derived_tex": None}
+    assert V.shown(claim, "derived", None) == "degree 3 by the lemma's test, 1 by direct refinement"
