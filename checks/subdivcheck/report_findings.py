@@ -147,7 +147,14 @@ def correction(claim: dict[str, Any], cert: dict | None) -> str:
 
 
 def as_printed(claim: dict[str, Any], cert: dict | None) -> str:
-    return T.printed(claim["printed"]) if claim["printed"] else shown(claim, "published", cert)
+    """The paper's text typeset; where its LaTeX does not pass the structural check, the value
+    as transcribed (never raw markup)."""
+    if claim["printed"]:
+        typeset = T.printed(claim["printed"])
+        if typeset != T.literal(claim["printed"]):
+            return typeset
+    return shown(claim, "published", cert) + (r" \emph{(as transcribed: the printed LaTeX "
+                                              r"could not be typeset)}" if claim["printed"] else "")
 
 
 def correction_groups(data: dict[str, Any]) -> list[list[dict[str, Any]]]:

@@ -107,3 +107,10 @@ def test_a_refuted_statement_is_a_key_finding_with_its_true_range() -> None:
     lines = dict(K.findings(d, {}))["p"]
     assert any(r"\verdict{refuted}" in ln and "0.1927292" in ln for ln in lines)
     assert any(r"\verdict{erratum}" in ln and "printed" in ln for ln in lines)
+
+
+def test_a_printed_text_that_cannot_be_typeset_is_shown_as_transcribed() -> None:
+    c = claim("p:t5", "erratum", kind="table_row", printed=r"S = \frac{2^{j}{3", published="2/3",
+              derived="1/3")
+    tex = K.corrections_tex(data(c), {})
+    assert "textbackslash" not in tex and "as transcribed" in tex  # not the literal markup
