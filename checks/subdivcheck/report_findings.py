@@ -19,7 +19,7 @@ from . import report_certs as C
 from . import report_exact as E
 from . import report_tex as T
 from .report_tables import anchor, natural, place
-from .report_values import matrix_anchor, shown
+from .report_values import matrix_anchor, printed_tex, shown
 
 SEVERITIES = ("result", "misprint", "artefact", "unclassified")
 SEVERITY_TEXT = {"result": "changes a result", "misprint": "misprint", "artefact":
@@ -146,17 +146,6 @@ def correction(claim: dict[str, Any], cert: dict | None) -> str:
     return shown(claim, "derived", cert)
 
 
-def as_printed(claim: dict[str, Any], cert: dict | None) -> str:
-    """The paper's text typeset; where its LaTeX does not pass the structural check, the value
-    as transcribed (never raw markup)."""
-    if claim["printed"]:
-        typeset = T.printed(claim["printed"])
-        if typeset != T.literal(claim["printed"]):
-            return typeset
-    return shown(claim, "published", cert) + (r" \emph{(as transcribed: the printed LaTeX "
-                                              r"could not be typeset)}" if claim["printed"] else "")
-
-
 def correction_groups(data: dict[str, Any]) -> list[list[dict[str, Any]]]:
     """Every erratum and refutation, by severity then paper and place; refutations of one kind
     without exact sets (one remark on several schemes, one column of several table rows) form
@@ -205,7 +194,7 @@ def corrections_tex(data: dict[str, Any], certs: dict[str, dict]) -> str:
         who = "Huang" if c["paper"].startswith("huang") else "Sun \\& Qi"
         loc = f"{who}: " + link(c, T.text(location_head(c)))
         if len(group) > 1:
-            printed = list(dict.fromkeys(as_printed(m, certs.get(m["id"])) for m in group))
+            printed = list(dict.fromkeys(printed_tex(m, certs.get(m["id"])) for m in group))
             fixed = (T.text(conclusion(c["note"])) + ", in "
                      + ", ".join(link(m, T.code(place(m["id"]))) for m in group))
             body.append(" & ".join([loc + f" ({len(group)} claims)", "; ".join(printed),
@@ -216,7 +205,7 @@ def corrections_tex(data: dict[str, Any], certs: dict[str, dict]) -> str:
             fixed = T.text(conclusion(c["note"]))
         else:
             fixed = correction(c, cert)
-        body.append(" & ".join([loc, as_printed(c, cert), rf"\verdict{{{c['verdict']}}}: " + fixed,
+        body.append(" & ".join([loc, printed_tex(c, cert), rf"\verdict{{{c['verdict']}}}: " + fixed,
                                 T.text(src), T.text(sev)]) + r" \\")
     return "\n".join([*head, *body, r"\end{longtable}}", ""])
 

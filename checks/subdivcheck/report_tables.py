@@ -13,7 +13,7 @@ from typing import Any
 
 from . import report_tex as T
 from .figures import Figure
-from .report_values import shown
+from .report_values import printed_tex, shown
 
 VERDICTS = ("confirmed", "erratum", "refuted", "supported", "open")
 # Within one place of a section, claims about a scheme follow Huang's Steps 1-3.
@@ -157,7 +157,7 @@ def claim_rows(claims: list[dict[str, Any]], certs: dict[str, dict], notes: dict
             derived = r"\emph{as published}"
         detail = [T.text(c["statement"])]
         if c["printed"]:
-            detail.append(r"\emph{Printed:} " + T.printed(c["printed"]))
+            detail.append(r"\emph{Printed:} " + printed_tex(c, cert))
         if c["note"]:
             detail.append(r"\emph{Checker:} " + T.text(c["note"]))
         if c.get("transcriber_note"):

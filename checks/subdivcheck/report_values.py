@@ -163,3 +163,14 @@ def shown(claim: dict[str, Any], which: str, cert: dict | None) -> str:
         typeset = T.grammar_tex(plain, sets)
         return T.math(typeset) if typeset is not None else T.text(plain)
     return "---"
+
+
+def printed_tex(claim: dict[str, Any], cert: dict | None) -> str:
+    """The paper's text typeset; where its LaTeX does not pass the structural check, the value
+    as transcribed (never raw markup)."""
+    if claim["printed"]:
+        typeset = T.printed(claim["printed"])
+        if typeset != T.literal(claim["printed"]):
+            return typeset
+    return shown(claim, "published", cert) + (r" \emph{(as transcribed: the printed LaTeX "
+                                              r"could not be typeset)}" if claim["printed"] else "")
