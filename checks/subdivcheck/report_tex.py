@@ -8,6 +8,7 @@ of math macros; what fails the check is shown literally.
 from __future__ import annotations
 
 import re
+from math import floor, isfinite, log10
 from fractions import Fraction
 from typing import Any, Iterable
 
@@ -30,30 +31,49 @@ GBSN_BLOCKS = {*range(0x00, 0x05), *range(0x20, 0x27), *range(0x30, 0x33), *rang
                0x9E, 0x9F, 0xFE, 0xFF}
 # In plain text: a Greek name or a letter as a word, with an optional one-token super- or
 # subscript (theta, C^0, T_e, sigma_a), else any one character.
-TEXT_TOKEN = re.compile(r"\b(%s|[A-Za-z])(?:([\^_])(-?[0-9]+|[A-Za-z]))?\b|(.)" % "|".join(GREEK),
-                        re.S)
+# A Greek name with trailing digits is indexed (alpha2 -> alpha_2).
+TEXT_TOKEN = re.compile(r"\b(%s|[A-Za-z])(?:([\^_])(-?[0-9]+|[A-Za-z])|(?<=[a-z]{2})([0-9]+))?\b|(.)"
+                        % "|".join(GREEK), re.S)
 
 
-SCRIPT_GROUP = re.compile(r"([A-Za-z0-9)])\^\{([A-Za-z0-9+\-/*,.()=]{1,24})\}")
+# A script group: ``x^{j/2}`` or ``z^(a-1)`` (short, no nested brackets).
+SCRIPT_GROUP = re.compile(r"(\b(?:%s)|[A-Za-z0-9)])\^(?:\{([A-Za-z0-9+\-/*,.()=]{1,24})\}|\(([A-Za-z0-9_+\-/* ]{1,16})\))" % "|".join(GREEK))
+SPELLING = {"Hoelder": "H\u00f6lder"}
+TEXT_SPECIAL = re.compile(SCRIPT_GROUP.pattern + r"|\\([A-Za-z]+)(?![A-Za-z])")
 
 
 def text(s: str) -> str:
     """Plain text as LaTeX: specials escaped, Greek names and simple scripts set in math
     (``x^2``, ``x**2``, ``z^{j/2}``)."""
     s = re.sub(r"\s+", " ", s.replace("**", "^")).strip()
+    for ascii_form, spelled in SPELLING.items():
+        s = s.replace(ascii_form, spelled)
+    s = re.sub(r"(?<![A-Za-z])oo(?![A-Za-z])", "\u221e", s)  # sympy's infinity
+    s = s.replace("<=", "\u2264").replace(">=", "\u2265")
+    s = re.sub(r"([)\]]) U ([(\[])", "\\1 \u222a \\2", s)  # a union of intervals
     parts, last = [], 0
-    for m in SCRIPT_GROUP.finditer(s):
-        base = m.group(1)
-        parts += [_text(s[last:m.start()]), rf"\({base}^{{{m.group(2)}}}\)"]
+    for m in TEXT_SPECIAL.finditer(s):
+        if m.group(4) is not None:  # a TeX symbol in prose (\lceil, \alpha): set as math
+            if MACROS.get(m.group(4)) != 0 or m.group(4) in ("left", "right", "displaystyle"):
+                continue
+            parts += [_text(s[last:m.start()]), rf"\(\{m.group(4)}\)"]
+        else:
+            base, script = m.group(1), m.group(2) or m.group(3).replace(" ", "")
+            base = "\\" + base if base in GREEK else base
+            parts += [_text(s[last:m.start()]), rf"\({base}^{{{script}}}\)"]
         last = m.end()
     return "".join(parts) + _text(s[last:])
 
 
 def _text(s: str) -> str:
     def token(m: re.Match[str]) -> str:
-        base, op, script, ch = m.groups()
+        base, op, script, index, ch = m.groups()
         if ch is not None:
             return char(ch)
+        if index is not None:
+            if base not in GREEK:
+                return base + index
+            op, script = "_", index
         if base not in GREEK and not op:
             return base
         name = "\\" + base if base in GREEK else base
@@ -364,7 +384,8 @@ def _squarefree(n: int) -> tuple[int, int]:
     return s, f * n
 
 
-def algebraic(poly: list[Fraction], lo: Fraction, hi: Fraction, approx: str | None = None) -> str:
+def algebraic(poly: list[Fraction], lo: Fraction, hi: Fraction, approx: str | None = None,
+              var: str = "x") -> str:
     """A real algebraic number (monic minimal polynomial, isolating interval) as math (no $):
     a fraction, a closed form with one square root, or "the root of p in [lo, hi]"."""
     if len(poly) == 2:
@@ -384,16 +405,16 @@ def algebraic(poly: list[Fraction], lo: Fraction, hi: Fraction, approx: str | No
                 (f" {q}" if q != 1 else " ") + rf"\sqrt{{{f}}}"
             num = num.replace("  ", " ").strip()
             return num if den == 1 else rf"\frac{{{num}}}{{{den}}}"
-    where = rf"\text{{the root of }} {poly_tex(poly)} \text{{ in }} [{frac(lo)}, {frac(hi)}]"
-    return where + (rf" \approx {approx_digits(approx)}" if approx else "")
+    return rf"\text{{the real root}}\approx {sig(algebraic_value(poly, lo, hi))}\text{{ of }} " \
+        + poly_tex(poly, var)
 
 
-def approx_digits(approx: str, digits: int = 6) -> str:
-    """A decimal for the reader, to ``digits`` significant digits."""
-    try:
-        return f"{float(approx):.{digits}g}"
-    except ValueError:
-        return approx
+def sig(v: float, digits: int = 7) -> str:
+    """``v`` to ``digits`` significant digits, as a plain decimal (never an exponent)."""
+    if v == 0 or not isfinite(v):
+        return "0" if v == 0 else ("-" if v < 0 else "") + r"\infty"
+    places = max(0, digits - 1 - floor(log10(abs(v))))
+    return f"{v:.{places}f}"
 
 
 def decode_algebraic(data: dict[str, Any]) -> tuple[list[Fraction], Fraction, Fraction, str]:
@@ -586,11 +607,69 @@ def expr_tex(node: Expr, parent: int = 0) -> str:
         op == "neg" and parent >= 2) else out
 
 
+def symbols(node: Expr) -> set[str]:
+    return ({node.value} if node.op == "sym" else set()).union(*(symbols(a) for a in node.args
+                                                                 if isinstance(a, Expr)))
+
+
+def coefficients(node: Expr) -> list[Fraction] | None:
+    """Ascending coefficients of a display tree that is a polynomial in (at most) one name with
+    rational coefficients; None otherwise (a tree of the grammar, not code: nothing is run)."""
+    if len(symbols(node)) > 1:
+        return None
+
+    def mul(p: list[Fraction], q: list[Fraction]) -> list[Fraction]:
+        out = [Fraction(0)] * (len(p) + len(q) - 1)
+        for i, a in enumerate(p):
+            for j, b in enumerate(q):
+                out[i + j] += a * b
+        return out
+
+    def walk(n: Expr) -> list[Fraction] | None:
+        args = [walk(a) for a in n.args] if n.op in ("add", "sub", "mul", "neg", "pow", "div") \
+            else []
+        if any(a is None for a in args):
+            return None
+        if n.op == "num":
+            return [Fraction(n.value)]
+        if n.op == "sym":
+            return [Fraction(0), Fraction(1)]
+        if n.op in ("add", "sub"):
+            p, q = args
+            q = q if n.op == "add" else [-c for c in q]
+            size = max(len(p), len(q))
+            return [(p[i] if i < len(p) else 0) + (q[i] if i < len(q) else 0) for i in range(size)]
+        if n.op == "neg":
+            return [-c for c in args[0]]
+        if n.op == "mul":
+            return mul(*args)
+        if n.op == "div" and len(args[1]) == 1 and args[1][0] != 0:
+            return [c / args[1][0] for c in args[0]]
+        if n.op == "pow" and len(args[1]) == 1 and args[1][0].denominator == 1 \
+                and 0 <= args[1][0] <= 64:
+            out = [Fraction(1)]
+            for _ in range(int(args[1][0])):
+                out = mul(out, args[0])
+            return out
+        return None
+    out = walk(node)
+    while out and len(out) > 1 and out[-1] == 0:
+        out.pop()
+    return out
+
+
 def call_tex(node: Expr) -> str:
     name, args = node.value, node.args
     if name == "sqrt" and len(args) == 1:
         return r"\sqrt{%s}" % expr_tex(args[0])
     if name == "root" and len(args) == 3:
+        poly, lo, hi = coefficients(args[0]), coefficients(args[1]), coefficients(args[2])
+        def at(x: Fraction) -> Fraction:
+            return sum((c * x**i for i, c in enumerate(poly or [])), Fraction(0))
+        if poly and lo is not None and hi is not None and len(lo) == len(hi) == 1 \
+                and at(lo[0]) * at(hi[0]) < 0:  # a sign change: the decimal is that root's
+            var = next(iter(symbols(args[0])), "x")
+            return algebraic(poly, lo[0], hi[0], var="\\" + var if var in GREEK else var)
         return r"\text{the root of }%s\text{ in }[%s, %s]" % tuple(expr_tex(a) for a in args)
     if name in ("binomial", "binom") and len(args) == 2:
         return r"\binom{%s}{%s}" % (expr_tex(args[0]), expr_tex(args[1]))

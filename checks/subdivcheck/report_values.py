@@ -9,6 +9,8 @@ grammar. Whatever does not have the expected shape is shown as the checker wrote
 """
 from __future__ import annotations
 
+import re
+
 from typing import Any, Callable
 
 from . import report_certs as C
@@ -104,9 +106,27 @@ def row_slices_tex(cert: dict[str, Any]) -> str | None:
     return r"\newline ".join(lines) or None
 
 
+def matrix_anchor(claim_id: str, mark: str) -> str:
+    return "matrix." + claim_id.encode().hex() + "." + mark.encode().hex()
+
+
 def shown(claim: dict[str, Any], which: str, cert: dict | None) -> str:
     """The published or derived value of a claim as text-mode LaTeX."""
     tex, plain, kind = claim.get(f"{which}_tex"), claim.get(which), claim["kind"]
+    romani = re.fullmatch(r"\[(.+), (True|False)\]", plain or "") if kind == "romani" else None
+    if romani:  # the checker's pair (missing factor, in error) of Remark 1, in words
+        factor = T.grammar_tex(romani.group(1), sets=False) or T.text(romani.group(1))
+        return (rf"Romani's $d_k$ lacks ${factor}$ in each factor; "
+                + ("in error" if romani.group(2) == "True" else "not in error"))
+    degrees = re.fullmatch(r"test (\d+), refinement (\d+)", plain or "") if kind == "lemma" else None
+    if degrees:  # the checker's pair of reproduction degrees (the lemma's test, refinement)
+        return (f"degree {degrees.group(1)} by the lemma's test, {degrees.group(2)} by direct "
+                "refinement")
+    if kind == "local_matrix" and cert and cert.get("matrices"):  # in the appendix, linked
+        return ", ".join(rf"\hyperlink{{{matrix_anchor(claim['id'], m['mark'])}}}{{the "
+                         rf"{len(m['matrix']['entries'])}$\times${len(m['matrix']['entries'])} "
+                         rf"matrix at the {T.text(str(m['mark']))}}}"
+                         for m in cert["matrices"]) + r" (Appendix~\ref{sec:matrices})"
     if kind == "criterion" and which == "derived" and cert and cert.get("kind") == "criterion":
         try:
             return T.math(C.set_tex(C.criterion_set(cert)))
@@ -143,3 +163,14 @@ def shown(claim: dict[str, Any], which: str, cert: dict | None) -> str:
         typeset = T.grammar_tex(plain, sets)
         return T.math(typeset) if typeset is not None else T.text(plain)
     return "---"
+
+
+def printed_tex(claim: dict[str, Any], cert: dict | None) -> str:
+    """The paper's text typeset; where its LaTeX does not pass the structural check, the value
+    as transcribed (never raw markup)."""
+    if claim["printed"]:
+        typeset = T.printed(claim["printed"])
+        if typeset != T.literal(claim["printed"]):
+            return typeset
+    return shown(claim, "published", cert) + (r" \emph{(as transcribed: the printed LaTeX "
+                                              r"could not be typeset)}" if claim["printed"] else "")

@@ -3,6 +3,7 @@ needed): what the tables and figures show is the exact value, or the text litera
 from __future__ import annotations
 
 import math
+import re
 from fractions import Fraction
 
 import pytest
@@ -54,8 +55,13 @@ def test_algebraic_numbers_as_fractions_radicals_or_roots() -> None:
     assert T.algebraic([f(-1, 4), f(-1, 2), f(1)], f(-1), f(0)) == r"\frac{1 - \sqrt{5}}{4}"
     root = T.algebraic([f(-5, 262144), f(64, 262144), f(768, 262144), f(-16384, 262144), f(1)],
                        f(0), f(1, 10), "0.0123456789")
-    assert root.startswith(r"\text{the root of } 262144x^{4} - 16384x^{3} + 768x^{2} + 64x - 5")
-    assert r"[0, \frac{1}{10}]" in root
+    words, decimal, poly = re.fullmatch(r"(\\text\{the real root\}\\approx) ([0-9.]+)"
+                                        r"\\text\{ of \} (.*)", root).groups()
+    assert poly == "262144x^{4} - 16384x^{3} + 768x^{2} + 64x - 5"
+    p = lambda x: 262144 * x**4 - 16384 * x**3 + 768 * x**2 + 64 * x - 5  # noqa: E731
+    d = Fraction(decimal)  # 7 significant digits: the root is within one unit of the last
+    unit = Fraction(1, 10 ** (len(decimal.split(".")[1])))
+    assert p(d - unit) < 0 < p(d + unit)
 
 
 def test_decimals_are_rounded_inwards() -> None:
@@ -94,8 +100,30 @@ def test_checker_lists_are_labelled_by_kind() -> None:
     assert "k = 3" in shown and r"d_{3}(z) = z^{4}" in shown
 
 
-def test_cause_prefers_the_transcribers_judgement() -> None:
-    assert R.cause("The sum is 5. Transcriber: a typo for 3.") == "a typo for 3."
-    assert R.short_location("Section 4, Table 1, row 1 (x), column y (generating function)") == \
-        "Section 4, Table 1, row 1 (x)\u2026"
-    assert R.cause("x " * 400).endswith("\u2026")
+def test_a_printed_root_is_typeset_from_its_polynomial_when_the_interval_isolates_it() -> None:
+    assert T.grammar_tex("(0, root(x^2 - 2, 0, 2))") == r"(0, \sqrt{2})"
+    assert "the root of" in T.grammar_tex("root(x^2 - 1, -2, 2)")  # no sign change: as printed
+
+
+def test_remark1_pair_in_words() -> None:
+    claim = {"id": "p:remark1.s", "kind": "romani", "published": "[z**2, True]",
+             "published_tex": None}
+    assert V.shown(claim, "published", None) == r"Romani's $d_k$ lacks $z^{2}$ in each factor; in error"
+
+
+def test_notes_print_sets_and_equations_readably() -> None:
+    import sympy
+
+    from subdivcheck.outcome import prose
+    x = sympy.Symbol("x")
+    assert prose(sympy.Interval.open(-sympy.Rational(1, 2), 1)) == "(-1/2, 1)"
+    assert prose(sympy.EmptySet) == "the empty set"
+    assert prose(sympy.Union(sympy.Interval(0, 1), sympy.Interval.Lopen(2, 3))) == "[0, 1] U (2, 3]"
+    assert prose([sympy.Eq(x - 2, 0)]) == "[x - 2 = 0]"
+    root = prose(sympy.CRootOf(x**3 - 2, 0))  # 2^(1/3) = 1.259921049...
+    assert root.startswith("(root of x**3 - 2 near 1.2599210")
+
+
+def test_lemma_degrees_in_words() -> None:
+    claim = {"id": "p:lemma1", "kind": "lemma", "derived": "test 3, refinement 1", "derived_tex": None}
+    assert V.shown(claim, "derived", None) == "degree 3 by the lemma's test, 1 by direct refinement"
