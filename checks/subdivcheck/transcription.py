@@ -54,11 +54,20 @@ KINDS: dict[str, set[str]] = {
     "max_level": {"level"},
     "max_continuity": {"level"},
     "construction": set(),
+    # Huang 2006, the central claims read as printed (kinds/iff.py): "criterion => C^k" and "C^k =>
+    # criterion" on the listed instances
+    "sufficiency": {"holds"},
+    "necessity": {"holds"},
+    # a statement that cannot be decided from what is available (a text we do not have); `reason`
+    # says why, the verdict is `open`, and there is no certificate
+    "unavailable": {"reason"},
 }
 #: kinds whose claims need no scheme (statements about formulas)
-SCHEMELESS = {"proof", "pseudo_spline"}
+SCHEMELESS = {"proof", "pseudo_spline", "unavailable"}
+#: kinds checked without a certificate
+NO_CERTIFICATE = {"unavailable"}
 #: kinds whose claim names several schemes (option ``schemes``, a list of scheme keys) instead of one
-MULTI_SCHEME = {"romani"}
+MULTI_SCHEME = {"romani", "sufficiency", "necessity"}
 CLAIM_FIELDS = ("id", "kind", "origin", "location", "printed", "statement", "published")
 #: Where a claim comes from (checks/FORMAT.md, "Origins and verdicts"): ``printed`` (the paper states
 #: it; ``printed`` quotes it), ``implied`` (the paper relies on it without stating it), ``cited`` (quoted

@@ -8,6 +8,7 @@ naming the file and the entry and a non-zero exit; the previous verdicts file is
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import os
 import platform
@@ -25,9 +26,9 @@ from .exact import CertificateError
 from .expr import ParseError
 from .kinds import criterion, factorization, point_smoothness, precision, smoothness, spectrum, structure
 from .kinds import proof, pseudo_spline, row_smoothness, symbol
-from .kinds import construction, difference, method, reach
+from .kinds import construction, difference, iff, method, reach
 from .outcome import VERDICTS, Outcome
-from .transcription import MULTI_SCHEME, ORIGINS, Claim, SchemeEntry, Transcription, TranscriptionError, load
+from .transcription import MULTI_SCHEME, NO_CERTIFICATE, ORIGINS, Claim, SchemeEntry, Transcription, TranscriptionError, load
 
 FORMAT = "subdivcheck-certificate/1"
 Compare = Callable[[Claim, SchemeEntry, dict], Outcome]
@@ -61,7 +62,13 @@ COMPARE: dict[str, Compare] = {
     "max_level": method.compare_max_level,
     "max_continuity": reach.compare,
     "construction": construction.compare,
+    # Huang 2006: Theorems 1-2, Step 4 and Section 1.2 read as printed, "C^k iff criterion" (kinds/iff.py)
+    "sufficiency": iff.compare_sufficiency,
+    "necessity": iff.compare_necessity,
 }
+#: kinds whose certificate names, per instance, other claims (by these keys, each key the kind of the
+#: claim named) whose certificates the checker reads and passes on as ``referenced``
+REFERENCES: dict[str, tuple[str, ...]] = {"necessity": ("criterion", "continuity")}
 
 
 class CheckError(RuntimeError):
@@ -91,12 +98,15 @@ def load_certificate(path: Path, claim: Claim, scheme: SchemeEntry) -> dict:
 
 def counterexample(claim: Claim, outcome: Outcome, certificate: dict) -> object:
     """The certified counterexample a ``refuted`` verdict rests on: the kind's ``counterexample``
-    field, or for continuity certificates (kinds/smoothness.py) a refuted cell or a failed division."""
+    field, or for continuity certificates (kinds/smoothness.py, point_smoothness.py) a refuted cell,
+    a failed division or a failing level."""
     if outcome.extra.get("counterexample"):
         return outcome.extra["counterexample"]
     if claim.kind == "continuity":
         cells = [c for r in certificate.get("refutations", []) for c in r.get("cells", []) if c.get("refuted")]
         return cells or (certificate.get("divisible") is False)
+    if claim.kind == "special_continuity":  # kinds/point_smoothness.py: the first level that fails
+        return [v["fails"] for v in certificate.get("values", []) if v.get("fails")]
     return None
 
 
@@ -105,9 +115,18 @@ def check_claim(claim: Claim, scheme: SchemeEntry | dict[str, SchemeEntry], proo
 
     Verdict rules beyond the kinds (checks/FORMAT.md, "Origins and verdicts"): an ``erratum`` needs the
     transcriber's ``source`` and ``severity``, a ``refuted`` a certified counterexample."""
+    if claim.kind in NO_CERTIFICATE:
+        return _entry(claim, Outcome("open", "", None, None, None, str(claim.published["reason"])), None)
     path = certificate_path(proofs, claim.id)
     try:
         certificate = load_certificate(path, claim, None if claim.kind in MULTI_SCHEME else scheme)
+        if claim.kind in REFERENCES:
+            certificate["referenced"] = {
+                instance[key]: load_certificate(
+                    certificate_path(proofs, str(instance[key])),
+                    dataclasses.replace(claim, id=str(instance[key]), kind=key, scheme=str(instance["scheme"])),
+                    scheme[str(instance["scheme"])])
+                for instance in certificate["instances"] for key in REFERENCES[claim.kind]}
         outcome = COMPARE[claim.kind](claim, scheme, certificate)
     except (CertificateError, KeyError, TypeError, ValueError) as error:
         if isinstance(error, (TranscriptionError, CheckError)):
@@ -118,6 +137,10 @@ def check_claim(claim: Claim, scheme: SchemeEntry | dict[str, SchemeEntry], proo
         raise CheckError(f"{claim.id}: verdict erratum, but the transcription gives no 'source' and 'severity'")
     if outcome.verdict == "refuted" and not counterexample(claim, outcome, certificate):
         raise CheckError(f"{claim.id}: verdict refuted without a counterexample in {path}")
+    return _entry(claim, outcome, path.as_posix())
+
+
+def _entry(claim: Claim, outcome: Outcome, certificate: str | None) -> dict:
     judgement = {"source": claim.source, "severity": claim.severity} if outcome.verdict == "erratum" else {}
     # kinds that still append the transcriber's note to their own (smoothness, point_smoothness)
     note = outcome.note.removesuffix(f" Transcriber: {claim.note}") if claim.note else outcome.note
@@ -125,7 +148,7 @@ def check_claim(claim: Claim, scheme: SchemeEntry | dict[str, SchemeEntry], proo
             "kind": claim.kind, "origin": claim.origin, "printed": claim.printed, "verdict": outcome.verdict,
             "published": outcome.published, "derived": outcome.derived,
             "published_tex": outcome.published_tex, "derived_tex": outcome.derived_tex,
-            "certificate": path.as_posix(), "note": note, "transcriber_note": claim.note, **judgement,
+            "certificate": certificate, "note": note, "transcriber_note": claim.note, **judgement,
             **outcome.extra}
 
 

@@ -100,6 +100,11 @@ ALTERATIONS = {
     "romani factor": (C + "remark1", 'published = { missing = "z^(a-1)"',
                       'source = "author"\nseverity = "misprint"\npublished = { missing = "z^a"', "open", "erratum"),
     "romani: no error claimed": (C + "remark1", "in_error = true", "in_error = false", "open", "confirmed"),
+    # the central claims (kinds/iff.py), the direction read the other way round
+    "if, as not holding": (C + "thm1.if", "published = { holds = true }", "published = { holds = false }",
+                           "refuted", "confirmed"),
+    "only if, as not holding": (C + "thm1.only_if", "published = { holds = true }",
+                                "published = { holds = false }", "supported", "open"),
     "rules as corrected": (C + "sec2.3.four_point_ternary.rules", "published = { residues = [0, 1, 1] }",
                            "published = { residues = [0, 1, 2] }", "erratum", "confirmed"),
     "step4 with j": (C + "sec2.1.step4", 'published = { radius = "1/a^k", set = "(-1/2, 1/2)" }',

@@ -165,7 +165,7 @@ CORRUPTIONS.update({
                                     lambda d: _slice(d)["classes"][1]["pieces"].pop(0)),
     "row: classes out of order": (P + "table2.row2.continuity",
                                   lambda d: _slice(d)["classes"].reverse()),
-    "row: family member relabelled": (P + "table5.row2.continuity", lambda d: d["slices"][1].__setitem__("j", 8)),
+    "row: family member relabelled": (P + "table5.row2.continuity", lambda d: d["slices"][1].__setitem__("j", 10)),
 })
 
 

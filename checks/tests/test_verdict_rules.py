@@ -93,3 +93,34 @@ def test_identity_line_that_uses_earlier_lines_is_an_erratum(workspace):
     workspace.edit_claim(claim, 'value = "A0*(-6*M2) + A3"', 'value = "A0*(-6*M2) + 6*A1*M2 + A3"')
     assert workspace.check(claim) == 0
     assert workspace.verdicts()[claim]["verdict"] == "confirmed"
+
+
+def test_unavailable_statement_is_open_without_certificate(workspace, capsys):
+    claim = C + "intro.kobbelt"
+    assert workspace.check(claim) == 0
+    entry = workspace.verdicts()[claim]
+    assert (entry["verdict"], entry["certificate"], entry["origin"]) == ("open", None, "cited")
+    assert entry["note"].startswith("Kobbelt's refinement and boundary rules are not printed")
+    workspace.edit_claim(claim, "published = { reason = ", "published = { why = ")
+    assert workspace.check(claim) == 1
+    assert "claim huang2006:intro.kobbelt: 'published' must have reason" in capsys.readouterr().err
+
+
+def test_unreadable_cell_is_open_with_the_derived_value(workspace):
+    claim = "sun_qi2023:table5.row3.alphas"
+    assert workspace.check(claim) == 0
+    entry = workspace.verdicts()[claim]
+    assert entry["verdict"] == "open" and entry["published"] == "unreadable in the source text"
+    assert "alpha1" in entry["derived"] and "alpha2" in entry["derived"]
+
+
+def test_interpolation_of_a_table_row(workspace):
+    """Table 2, row 1 is the four-point scheme: S(z) + S(-z) = 2; printed as not interpolatory the
+    claim becomes an erratum (with the judgement the rule asks for)."""
+    claim = "sun_qi2023:table2.row1.interpolatory"
+    assert workspace.check(claim) == 0
+    assert workspace.verdicts()[claim]["verdict"] == "confirmed"
+    workspace.edit_claim(claim, "published = { interpolatory = true }",
+                         'source = "author"\nseverity = "result"\npublished = { interpolatory = false }')
+    assert workspace.check(claim) == 0
+    assert workspace.verdicts()[claim]["verdict"] == "erratum"

@@ -11,7 +11,7 @@ from typing import Any, Callable
 
 from sage.all__sagemath_modules import QQ
 
-from . import construction, difference, encode, smoothness
+from . import construction, difference, encode, iff, smoothness
 from .criterion import criterion_set, decide_at, leading_divisor
 from .definitions import Definitions, Question, load_definitions
 from .factorization import factorize, special_values
@@ -277,6 +277,8 @@ def romani_certificate(analyses: dict[str, Analysis], question: Question) -> dic
 #: derivations of claims that name several schemes (option ``schemes``): they get all the analyses
 MULTI_SCHEME: dict[str, Callable[[dict[str, Analysis], Question], dict]] = {
     "romani": romani_certificate,
+    "sufficiency": iff.sufficiency_certificate,
+    "necessity": iff.necessity_certificate,
 }
 
 

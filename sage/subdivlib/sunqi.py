@@ -261,8 +261,12 @@ def lemma_data(question: Question, base: Base) -> dict:
     return result
 
 
-#: the members of a family in ``j`` whose continuity is decided (the smallest even ``j >= 4``)
-FAMILY_MEMBERS = (4, 6)
+def family_members(target: int) -> tuple[int, int]:
+    """The members of a family in ``j`` whose continuity is decided: the two smallest even ``j`` whose
+    generation degree ``j - 1`` reaches the reproduction degree ``target`` (the paper's own range:
+    ``j >= 4`` in Section 4.1.1, ``j >= 6`` in Section 4.2)."""
+    first = target + 1 + (target + 1) % 2
+    return (first, first + 2)
 #: for a row with one free parameter, the continuity classes ``C^1 .. C^CLASS_LEVELS`` are also
 #: decided over the parameter (beyond the convergence the claim needs)
 CLASS_LEVELS = 3
@@ -279,7 +283,7 @@ def _slice_certificate(job: tuple[Scheme, int]) -> dict:
 
 def row_slices(question: Question, base: Base) -> tuple[list[str], list[tuple[int | None, str, list[str], Scheme]]]:
     """The free parameters of a row and its axis slices ``(j, parameter, fixed, scheme)``: one free
-    parameter, the others 0; for the family, each of ``FAMILY_MEMBERS``."""
+    parameter, the others 0; for the family, each of ``family_members(target)``."""
     order, target = int(question.options["perturbation"]), int(question.options["target"])
     S, names, unknowns, solution, _ = solved_row(base, order, target)
     if solution is None:
@@ -289,7 +293,7 @@ def row_slices(question: Question, base: Base) -> tuple[list[str], list[tuple[in
     index = base.family["index"] if base.family else None
     free = [n for n in names if R(n) not in unknowns and n != index]
     slices = []
-    for j in (FAMILY_MEMBERS if base.family else (None,)):
+    for j in (family_members(target) if base.family else (None,)):
         mask = _family_at(T, j) if j is not None else T.mask
         for name in free:
             fixed = {R(other): 0 for other in free if other != name}
@@ -384,6 +388,8 @@ def derive(transcription: Path, out_dir: Path) -> int:
     certificates = slice_certificates(jobs, min(2, os.cpu_count() or 1))
     with encode.staged(out_dir, definitions.paper) as staging:
         for q in definitions.questions:
+            if q.kind == "unavailable":
+                continue  # checked without a certificate
             base = bases.get(q.scheme)
             try:
                 if q.kind == "table_row":

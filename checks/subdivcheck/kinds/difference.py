@@ -222,7 +222,7 @@ def compare_spectrum(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Ou
         note = ("The spectral relation fails: " + ", ".join(
             f"{r['mark']} k = {r['k']}" + ("" if r["value"] is None else f" at {r['value']}") for r in failing) + ".")
         return Outcome("refuted", show([*forms, published_equivalent]), show([*derived_forms, equivalent]),
-                       None, None, note)
+                       None, None, note, {"counterexample": note} if failing else {})
     return decide(claim, orders_equal, [*forms, sympy.true], [*derived_forms, sympy.true],
                   f"For every local matrix and every k with sigma^(k+1) | m ({where}): D_k, the local matrix "
                   f"of Huang's d_k on the first N-k-1 offsets of the window (forward differences), is an "
@@ -367,7 +367,8 @@ def compare_windows(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Out
     text = ", ".join(f"order {n} at the {mark}: {'invariant' if i else 'NOT invariant'}" for n, mark, i in derived)
     if bool(claim.published["invariant"]) and not all_invariant:
         return Outcome("refuted", show([published_orders, True]), show([orders, False]), None, None,
-                       f"{text}: a window of Huang's order is not an invariant neighbourhood.")
+                       f"{text}: a window of Huang's order is not an invariant neighbourhood.",
+                       {"counterexample": text})
     return decide(claim, published_orders == orders and bool(claim.published["invariant"]) == all_invariant,
                   [published_orders, bool(claim.published["invariant"])], [orders, all_invariant],
                   f"N = ceil(w/(a-1)) with w = {width(scheme)}; {text} (every fine point of the window "

@@ -36,11 +36,14 @@ def compare(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome:
     else:
         derived = f"C^{top + 1} for no {scheme.parameter}; C^{top} not certified"
         reach = f"C^{top} is not certified for any {scheme.parameter}."
+    counterexample = ""
     if published > top:
-        verdict = "refuted"
+        verdict, counterexample = "refuted", bound  # C^published for no parameter value
     elif published == top:
         verdict = "confirmed" if attained else "open"
     else:
         verdict = "refuted" if attained else "open"
+        counterexample = f"C^{top} (so C^{published + 1}) certified on {where}" if attained else ""
     note = f"{bound}. {reach}"
-    return Outcome(verdict, f"C^{published} for some {scheme.parameter}", derived, None, None, note)
+    return Outcome(verdict, f"C^{published} for some {scheme.parameter}", derived, None, None, note,
+                   {"counterexample": counterexample} if counterexample else {})

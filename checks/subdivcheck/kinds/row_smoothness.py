@@ -45,12 +45,15 @@ def slice_scheme(scheme: SchemeEntry, s: sympy.Expr, parameter: sympy.Symbol, ot
                        scheme.printed, scheme.convention, (parameter.name,))
 
 
-def _members(scheme: SchemeEntry, certificate: dict) -> list[int | None]:
+def _members(scheme: SchemeEntry, certificate: dict, target: int) -> list[int | None]:
+    """The family members decided: even ``j`` from the smallest whose generation degree ``j - 1``
+    reaches ``target`` (the paper's range: ``j >= 4`` for degree 3, ``j >= 6`` for degree 5)."""
     if not scheme.family:
         return [None]
     members = sorted({int(s["j"]) for s in certificate["slices"]})
-    require(bool(members) and members[0] == 4 and all(j % 2 == 0 for j in members),
-            "the family slices must start at j = 4 and be even")
+    first = target + 1 + (target + 1) % 2
+    require(bool(members) and members[0] == first and all(j % 2 == 0 for j in members),
+            f"the family slices must start at j = {first} and be even")
     return members
 
 
@@ -61,7 +64,7 @@ def compare(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome:
             "the certificate decides another row or level")
     s, free = row_symbol(scheme, order, target)
     require(certificate["free"] == [f.name for f in free], "the free parameters differ")
-    expected = [(j, p) for j in _members(scheme, certificate) for p in free]
+    expected = [(j, p) for j in _members(scheme, certificate, target) for p in free]
     slices = certificate["slices"]
     require([(s_["j"], s_["parameter"]) for s_ in slices] == [(j, p.name) for j, p in expected],
             "the slices are not one per family member and free parameter")
@@ -96,7 +99,9 @@ def compare(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome:
     derived_text = "; ".join(derived)
     if refutations:
         verdict = "refuted"
-        note = (f"C^{level} fails for some values of the free parameters: {refutations[0]}. By slice: "
+        note = (f"Lemma 3 is stated for convergent schemes, so the row's reproduction presupposes C^{level} for "
+                f"the 'arbitrary' free parameters (an implied claim, not printed); it fails for some values: "
+                f"{refutations[0]}. By slice: "
                 f"{derived_text}. The region in several parameters is not described beyond these slices.")
     else:
         verdict = "open"

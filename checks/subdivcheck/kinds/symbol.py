@@ -245,6 +245,11 @@ def compare_row(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome
                       f"S(1) = 2, S^(k)(1) = 0 (k <= {row['target']}) for alpha_1..: {how}.",
                       f"The system is {'solvable' if derived else 'not solvable'}: {how}.")
     require(row["solvable"], "the row's system has no solution")
+    if part in ("form", "alphas") and published.get("unreadable"):
+        derived = row["b"] if part == "form" else [sympy.Eq(u, v) for u, v in sorted(row["alphas"].items(), key=str)]
+        return Outcome("open", "unreadable in the source text", show(derived), None, None,
+                       "The cell cannot be read in the source text; derived value (from S(1) = 2, S^(k)(1) = 0, "
+                       f"k = 1..{row['target']}): {show(derived)}.")
     if part == "form":
         symbols = {"z", *(f"alpha{k}" for k in range(1, row["order"] + 1))}
         value = expression(published["b"], symbols, f"{claim.id}: published.b")
@@ -260,6 +265,13 @@ def compare_row(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome
                       [sympy.Eq(sympy.Symbol(k), v) for k, v in sorted(der.items())],
                       f"Solved from S(1) = 2, S^(k)(1) = 0 for k = 1..{row['target']} (Lemma 1).",
                       "The printed parameter values differ from the solution.")
+    if part == "interpolatory":
+        require(not scheme.family and not row["free"], "interpolation is checked on a finite symbol")
+        total = sympy.expand(row["symbol"] + row["symbol"].subs(Z, -Z))
+        return decide_text(claim, bool(published["interpolatory"]) == (total == 2), published["interpolatory"],
+                           total == 2, f"S(z) + S(-z) = {show(total)}: the even coefficients of S are those of "
+                           "2 delta (binary interpolation, P^(k+1)_(2i) = P^k_i).",
+                           f"S(z) + S(-z) = {show(total)}.")
     if part == "reproduction":
         derived = row["degree"]
         extra = ""
