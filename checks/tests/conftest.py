@@ -61,6 +61,17 @@ class Workspace:
         blocks[matches[0]] = blocks[matches[0]].replace(old, new, 1)
         path.write_text(head + "".join("\n[[claims]]\n" + b for b in blocks))
 
+    def judge_erratum(self, claim_id: str) -> None:
+        """Give a claim the transcriber's erratum judgement (``source``, ``severity``) if it has none:
+        the checker requires it of every erratum (checks/FORMAT.md, "Origins and verdicts")."""
+        path = self.papers / f"{claim_id.split(':')[0]}.toml"
+        head, *blocks = path.read_text().split("\n[[claims]]\n")
+        marker = f'id = "{claim_id}"\n'
+        for i, b in enumerate(blocks):
+            if b.startswith(marker) and "\nsource = " not in b:
+                blocks[i] = b.replace("\norigin = ", '\nsource = "author"\nseverity = "result"\norigin = ', 1)
+        path.write_text(head + "".join("\n[[claims]]\n" + b for b in blocks))
+
     def edit_transcription(self, old: str, new: str, paper: str = "huang2006") -> None:
         path = self.papers / f"{paper}.toml"
         text = path.read_text()

@@ -143,6 +143,8 @@ def test_altered_published_value_changes_the_verdict(workspace, name):
     assert workspace.check() == 0
     assert workspace.verdicts()[claim_id]["verdict"] == before
     workspace.edit_transcription(old, new)
+    if after == "erratum":
+        workspace.judge_erratum(claim_id)
     assert workspace.check() == 0
     assert workspace.verdicts()[claim_id]["verdict"] == after
 

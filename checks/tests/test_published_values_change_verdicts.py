@@ -31,6 +31,7 @@ def test_altered_value_is_an_erratum(workspace, name):
     assert workspace.check(claim_id) == 0
     assert workspace.verdicts()[claim_id]["verdict"] == "confirmed"
     workspace.edit_transcription(old, new)
+    workspace.judge_erratum(claim_id)
     assert workspace.check(claim_id) == 0
     assert workspace.verdicts()[claim_id]["verdict"] == "erratum"
 

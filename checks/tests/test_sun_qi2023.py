@@ -77,7 +77,7 @@ ALTERATIONS = {
     "pseudo-spline order": (P + "sec4.2.pseudo_spline", "published = { l = 2, type = 2 }", "published = { l = 3, type = 2 }", "confirmed", "erratum"),
     "substitution": (P + "def2.substitution", 'sin2_half = "(2 - z - z^(-1))/4"', 'sin2_half = "(2 + z - z^(-1))/4"', "confirmed", "erratum"),
     "lemma": (P + "lemma1.ex.cubic", "statement = \"Lemma 1 on the cubic B-spline: divisibility and direct refinement agree.\"\npublished = { holds = true }",
-              "statement = \"Lemma 1 on the cubic B-spline: divisibility and direct refinement agree.\"\npublished = { holds = false }", "supported", "open"),
+              "statement = \"Lemma 1 on the cubic B-spline: divisibility and direct refinement agree.\"\npublished = { holds = false }", "confirmed", "open"),
 }
 
 
@@ -87,6 +87,8 @@ def test_altered_value_changes_the_verdict(sq, name):
     assert sq.check() == 0
     assert sq.verdicts()[claim_id]["verdict"] == before
     sq.edit_transcription(old, new, paper="sun_qi2023")
+    if after == "erratum":
+        sq.judge_erratum(claim_id)
     assert sq.check() == 0
     assert sq.verdicts()[claim_id]["verdict"] == after
 
