@@ -75,14 +75,23 @@ def flint_poly(p: sympy.Poly) -> flint.fmpq_poly:
     return flint.fmpq_poly([flint.fmpq(int(c.p), int(c.q)) for c in coefficients])
 
 
+def _primitive(p: flint.fmpq_poly) -> flint.fmpq_poly:
+    """``p`` times a positive rational: coprime integer coefficients (signs kept)."""
+    numerator = p.numer()
+    content = numerator.content()
+    return flint.fmpq_poly(numerator) / content if content != 0 else p
+
+
 def sturm_count(p: flint.fmpq_poly, lo: flint.fmpq, hi: flint.fmpq) -> int:
-    """Number of distinct real roots of ``p`` in the half-open interval ``(lo, hi]``."""
-    sequence = [p, p.derivative()]
+    """Number of distinct real roots of ``p`` in the half-open interval ``(lo, hi]``. Each term of
+    the Sturm sequence is scaled by a positive rational to primitive integer coefficients (the signs,
+    hence the counts, are unchanged; the coefficients stay small)."""
+    sequence = [_primitive(p), _primitive(p.derivative())]
     while sequence[-1].degree() > 0:
         remainder = -(sequence[-2] % sequence[-1])
         if remainder == 0:
             break
-        sequence.append(remainder)
+        sequence.append(_primitive(remainder))
 
     def changes(x: flint.fmpq) -> int:
         signs = [s for s in (_sign(f(x)) for f in sequence) if s != 0]
@@ -177,15 +186,16 @@ def less(a: Algebraic, b: Algebraic) -> bool:
     return a.hi < b.lo
 
 
-def crossing_candidates(entries: list[dict], crossings: list[sympy.Poly], t: sympy.Symbol) -> list[Algebraic]:
+def crossing_candidates(entries: list[dict], crossings: list[sympy.Poly]) -> list[Algebraic]:
     """The certificate's ``candidates``, verified to be all the real roots of the crossing polynomials
     (sorted, each a root of their square-free product, as many as that product has real roots)."""
     candidates = [algebraic(c) for c in entries]
     if not all(less(u, v) for u, v in zip(candidates, candidates[1:])):
         raise CertificateError("candidates are not sorted with disjoint intervals")
-    radical = sympy.Poly(sympy.prod([p.as_expr() for p in crossings]) if crossings else 1,
-                         t, domain=sympy.QQ).sqf_part()
-    radical_f = flint_poly(radical)
+    product = flint.fmpq_poly([1])
+    for p in crossings:
+        product *= flint_poly(p)
+    radical_f = product / product.gcd(product.derivative()) if product.degree() > 0 else product
     if not all(radical_f % c.poly == 0 for c in candidates):
         raise CertificateError("a candidate is not a crossing")
     if real_root_count(radical_f) != len(candidates):

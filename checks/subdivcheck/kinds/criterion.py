@@ -97,7 +97,7 @@ def verify(scheme: SchemeEntry, certificate: dict, radius: sympy.Rational | None
     require(empty == (certificate["empty_reason"] is not None), "empty_reason is wrong")
     if empty:
         return []
-    candidates = exact.crossing_candidates(certificate["candidates"], candidate_polys, t)
+    candidates = exact.crossing_candidates(certificate["candidates"], candidate_polys)
     cells = certificate["cells"]
     require(len(cells) == len(candidates) + 1, "one cell between each two candidates")
     quotients = [chi.quo(divisor) for chi in charpolys]

@@ -111,7 +111,7 @@ def verify_refutation(d: Difference, entry: dict, t: sympy.Symbol) -> tuple[symp
             if not p.is_zero and p.degree() > 0:
                 crossing_polys.append(p)
     require(entry["everywhere"] == everywhere, "the flag 'everywhere' is wrong")
-    candidates = exact.crossing_candidates(entry["candidates"], crossing_polys, t)
+    candidates = exact.crossing_candidates(entry["candidates"], crossing_polys)
     cells = entry["cells"]
     require(len(cells) == len(candidates) + 1, "one cell between each two candidates")
     refuted = []
@@ -187,7 +187,11 @@ def _sign(v: flint.fmpq) -> int:
 
 
 def less(a: Number, b: Number) -> bool:
-    """``a < b``, exactly (equality of an algebraic number and a closed form by minimal polynomials)."""
+    """``a < b``, exactly (equality of an algebraic number and a closed form by minimal polynomials,
+    tried only where the rational enclosures do not already separate them)."""
+    (alo, ahi), (blo, bhi) = a.enclosure(10), b.enclosure(10)
+    if ahi < blo or bhi < alo:
+        return ahi < blo
     for first, second in ((a, b), (b, a)):
         if isinstance(first.value, Algebraic) and second.node is not None \
                 and equals_algebraic(second.node, first.value):
