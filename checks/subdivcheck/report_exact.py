@@ -93,12 +93,12 @@ def truth_end(end: dict[str, Any], var: str) -> End | None:
     raise ValueError(f"truth end {exact!r} is neither a rational nor 'the root of p in [l, u]'")
 
 
-TERM = re.compile(r"\s*([+-])?\s*(?:(\d+(?:/\d+)?)\s*\*?\s*)?(?:([A-Za-z]\w*)(?:\s*\*\*\s*(\d+))?)?")
+TERM = re.compile(r"\s*([+-])?\s*(?:(\d+(?:/\d+)?)\s*\*?\s*)?(?:([A-Za-z]\w*)(?:\s*(?:\*\*|\^)\s*(\d+))?)?")
 
 
 def polynomial(text: str, var: str) -> list[Fraction] | None:
     """Ascending coefficients of a polynomial in one variable written as a sum of terms
-    ``c*var**n`` (sympy's printed form); None if the text is anything else (nothing is
+    ``c*var^n`` (the input grammar; sympy's ``**`` is accepted too); None if the text is anything else (nothing is
     evaluated)."""
     coeffs: dict[int, Fraction] = {}
     pos, text = 0, text.strip()

@@ -125,7 +125,7 @@ def test_four_point_family_ranges(tmp_path):
     assert any(e["polynomial"] == ["-1/32", "1/8", "0", "1"] for e in ends)  # theta^3 + theta/8 - 1/32
     assert any(Fraction(lo) <= Fraction(1, 10) and Fraction(19, 100) <= Fraction(hi) for lo, hi in c1["holds"])
     truth = c1["truth"]  # the exact sets, as in verdicts.json: C^1 fails from theta* on
-    assert truth["level"] == 1 and truth["fails"][-1]["lo"]["exact"].startswith("root of 32*t^3 + 4*t - 1 in [")
+    assert truth["level"] == 1 and truth["fails"][-1]["lo"]["exact"].startswith("the root of 32*t^3 + 4*t - 1 in [")
     assert [i["lo"]["exact"] for i in truth["holds"]] == [lo for lo, _ in c1["holds"]]
     checked = run("check", str(certificate), "--json")
     assert checked.returncode == 0 and json.loads(checked.stdout) == a

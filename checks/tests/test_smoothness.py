@@ -123,7 +123,7 @@ def test_four_point_exact_sets(workspace):
     assert _ends(c0, "fails") == [("-oo", False, "-1/2", True), ("1/2", True, "oo", False)]
     fails = _ends(c1, "fails")
     assert fails[0] == ("-oo", False, "0", True)
-    assert fails[1][0].startswith("root of 32*theta^3 + 4*theta - 1 in [") and fails[1][1:] == (True, "oo", False)
+    assert fails[1][0].startswith("the root of 32*theta^3 + 4*theta - 1 in [") and fails[1][1:] == (True, "oo", False)
     assert c1["fails"][1]["lo"]["decimal"].startswith("0.192729")
     for truth in (c0, c1):
         intervals = sorted((i for key in ("holds", "fails", "undecided") for i in truth[key]),
@@ -301,7 +301,7 @@ def test_row_convergence_boundaries(workspace):
     fails = truth["fails"]
     assert [fails[0]["lo"]["exact"], fails[1]["hi"]["exact"]] == ["-oo", "oo"]
     for end in (fails[0]["hi"], fails[1]["lo"]):
-        text = re.fullmatch(r"root of (.+) in \[.+\]", end["exact"]).group(1)
+        text = re.fullmatch(r"the root of (.+) in \[.+\]", end["exact"]).group(1)
         assert end["closed"] and sympy.Poly(sympy.sympify(text), a).monic() in polynomials
 
 

@@ -430,7 +430,7 @@ def _end_json(end: End, sign: int, name: str) -> dict:
     poly = sympy.Poly([exact.q(str(c)) for c in reversed(value.poly.coeffs())], t)
     integer = poly * sympy.ilcm(*[sympy.fraction(c)[1] for c in poly.all_coeffs()])
     text = sympy.sstr(integer.as_expr(), order="lex").replace("**", "^")
-    return {"exact": f"root of {text} in [{value.lo}, {value.hi}]", "decimal": f"{float((lo + hi) / 2):.10g}",
+    return {"exact": f"the root of {text} in [{value.lo}, {value.hi}]", "decimal": f"{float((lo + hi) / 2):.10g}",
             "closed": closed}
 
 
