@@ -24,12 +24,16 @@ from .report_values import matrix_anchor, printed_tex, shown
 SEVERITIES = ("result", "misprint", "artefact", "unclassified")
 SEVERITY_TEXT = {"result": "changes a result", "misprint": "misprint", "artefact":
                  "artefact of the text", "unclassified": "not classified"}
-SOURCE_TEXT = {"author": "author", "text": "source text (check against the printed paper)"}
+SOURCE_TEXT = {"author": "author", "text": "source text (check against the printed paper)",
+               "implied": "author (implied, not printed)"}
 ORIGINS = ("printed", "implied", "cited", "reconstructed", "example")
 SET_KINDS = ("continuity",)
 # Without severities in the verdicts, the errata of these kinds (a parameter set, the criterion,
 # a spectrum) are the key findings among the errata.
 RESULT_KINDS = ("criterion", "step4", "special_eigenvalues")
+# The kinds of the central statements: the two directions of Theorems 1 and 2, Step 4's
+# sufficiency, Section 1.2's "exactly the maximal range", Remark 1.
+CENTRAL_KINDS = ("sufficiency", "necessity", "romani")
 WORKED = "huang2006:thm3.2"  # the worked certificate of the appendix, when the verdicts have it
 RECHECK = "PYTHONPATH=checks .venv/bin/python -m subdivcheck.verdicts --only"
 
@@ -44,6 +48,15 @@ def severity(claim: dict[str, Any]) -> str:
         return "result"
     s = claim.get("severity")
     return s if s in SEVERITIES else "unclassified"
+
+
+def source(claim: dict[str, Any]) -> str:
+    """The source of a refutation (the erratum's is recorded): a refuted printed statement is
+    the author's own; another is named by its origin (implied: the paper relies on it)."""
+    origin = claim.get("origin", "printed")
+    if claim["verdict"] != "refuted":
+        return ""
+    return "author" if origin == "printed" else origin
 
 
 def first_sentence(s: str) -> str:
@@ -80,48 +93,101 @@ def sets_line(claim: dict[str, Any], sets: E.ExactSets) -> str:
     return "; ".join(out)
 
 
-def grouped(claims: list[dict[str, Any]], key: str) -> str:
-    """Links to several claims: their places, comma-separated."""
-    return ", ".join(link(c, T.code(place(c["id"]))) for c in claims) + f" ({len(claims)} {key})"
+def grouped(claims: list[dict[str, Any]]) -> str:
+    """Links to several claims by their locations, comma-separated, with their number."""
+    return (", ".join(link(c, T.text(location_head(c))) for c in claims)
+            + f" ({len(claims)} claim{'s' if len(claims) > 1 else ''})")
+
+
+def scheme_words(s: str) -> str:
+    """A scheme's identifier in prose as words: "four_point" -> "the four-point scheme"."""
+    return re.sub(r"\b([a-z]+)_point((?:_[a-z0-9]+)*)\b",
+                  lambda m: f"the {m[1]}-point{m[2].replace('_', ' ')} scheme", s)
+
+
+def reason(claim: dict[str, Any]) -> str:
+    """Why a claim without an exact set has its verdict: the certified counterexample of a
+    refutation, else the checker's conclusion (an open claim: what could not be decided)."""
+    if claim.get("counterexample"):
+        return "Counterexample: " + T.text(scheme_words(str(claim["counterexample"]))) + "."
+    said = conclusion(claim["note"])
+    return T.text(said + ("" if said.endswith(".") else "."))
+
+
+def claim_lines(claims: list[dict[str, Any]], certs: dict[str, dict]) -> list[str]:
+    """The refuted statements (with their exact true sets, or their counterexample), the
+    central statements (Theorems 1 and 2 both ways, Step 4, Remark 1: kinds sufficiency,
+    necessity and romani) with their verdicts and reasons, the other statements of
+    equivalence ("iff"), and the errata that change a result;
+    refutations of one kind and section without exact sets form one line."""
+    lines, groups = [], {}
+    order = sorted(claims, key=lambda c: (not (c["verdict"] == "refuted" and "truth" in c),
+                                          c["kind"] not in CENTRAL_KINDS, c["kind"] == "romani",
+                                          not place(c["id"]).startswith("thm")))
+    for c in order:
+        sets = E.exact_sets(c, certs.get(c["id"])) if c["verdict"] == "refuted" else None
+        head = rf"\verdict{{{c['verdict']}}} {link(c, T.text(location_head(c)))}: "
+        if sets is not None:
+            lines.append(head + rf"{T.text(c['statement'])} True: {sets_line(c, sets)}.")
+        elif c["kind"] in CENTRAL_KINDS:
+            lines.append(head + T.text(first_sentence(c["statement"])) + " " + reason(c))
+        elif re.search(r"\biff\b|if and only if", c["statement"]):
+            lines.append(head + T.text(re.sub(r"\s*\([^()]*\)\.?$", "",
+                                              first_sentence(c["statement"]))))
+        elif c["verdict"] == "refuted":
+            groups.setdefault((c["kind"], location_head(c).split(",")[0]), []).append(c)
+    for (kind, head), members in groups.items():
+        lines.append(rf"\verdict{{refuted}} {T.text(head)}: "
+                     rf"{T.text(first_sentence(members[0]['statement']))} "
+                     rf"{reason(members[0])} In {grouped(members)}.")
+    for c in claims:
+        if c["verdict"] == "erratum" and (severity(c) == "result" if any(
+                "severity" in m for m in claims) else c["kind"] in RESULT_KINDS):
+            lines.append(rf"\verdict{{erratum}} {link(c, T.text(location_head(c)))}: "
+                         rf"printed {shown(c, 'published', certs.get(c['id']))}, "
+                         rf"exact {shown(c, 'derived', certs.get(c['id']))}.")
+    return lines
+
+
+def origin_counts(data: dict[str, Any], pid: str) -> str:
+    """"19 implied (7 confirmed, 12 refuted), ...": the claims that are not printed, by origin."""
+    table = (data.get("summary_by_origin") or {}).get(pid)
+    if table is None:
+        table = {}
+        for c in data["claims"]:
+            if c["paper"] == pid and c.get("origin", "printed") != "printed":
+                row = table.setdefault(c["origin"], {})
+                row[c["verdict"]] = row.get(c["verdict"], 0) + 1
+    parts = []
+    for o in ORIGINS[1:]:
+        row = {v: n for v, n in (table.get(o) or {}).items() if n}
+        if row:
+            parts.append(f"{sum(row.values())} {o} ("
+                         + ", ".join(rf"{n} \verdict{{{v}}}" for v, n in row.items()) + ")")
+    return ", ".join(parts)
 
 
 def findings(data: dict[str, Any], certs: dict[str, dict]) -> list[tuple[str, list[str]]]:
-    """Per paper, the key findings as lines of LaTeX: refuted statements with their exact sets,
-    grouped refutations (a remark on several schemes, a column of several table rows), the
-    statements of equivalence ("iff") and their verdicts, and the errata that change a result."""
+    """Per paper, the key findings as lines of LaTeX: first the printed claims (claim_lines and
+    a count of the other errata), then, apart, the claims the paper does not print (counts by
+    origin, and their refutations)."""
     out = []
     for paper in data["papers"]:
         claims = [c for c in data["claims"] if c["paper"] == paper["id"]]
-        lines, groups = [], {}
-        for c in claims:
-            if c["verdict"] != "refuted":
-                continue
-            sets = E.exact_sets(c, certs.get(c["id"]))
-            if sets is not None:
-                lines.append(rf"\verdict{{refuted}} {link(c, T.text(location_head(c)))}: "
-                             rf"{T.text(c['statement'])} True: {sets_line(c, sets)}.")
-            else:
-                groups.setdefault((c["kind"], location_head(c).split(",")[0]), []).append(c)
-        for (kind, head), members in groups.items():
-            lines.append(rf"\verdict{{refuted}} {T.text(head)}: "
-                         rf"{T.text(first_sentence(members[0]['statement']))} "
-                         rf"{T.text(conclusion(members[0]['note']))}, in "
-                         rf"{grouped(members, 'claims')}.")
-        for c in claims:
-            if re.search(r"\biff\b|if and only if", c["statement"]) and c["verdict"] != "refuted":
-                lines.append(rf"\verdict{{{c['verdict']}}} {link(c, T.text(location_head(c)))}: "
-                             rf"{T.text(first_sentence(c['statement']))}")
-        classified = any("severity" in c for c in claims)
-        for c in claims:
-            if c["verdict"] == "erratum" and (severity(c) == "result" if classified
-                                              else c["kind"] in RESULT_KINDS):
-                lines.append(rf"\verdict{{erratum}} {link(c, T.text(location_head(c)))}: "
-                             rf"printed {shown(c, 'published', certs.get(c['id']))}, "
-                             rf"exact {shown(c, 'derived', certs.get(c['id']))}.")
-        n = {v: sum(c["verdict"] == v for c in claims) for v in ("erratum", "supported")}
-        lines.append(rf"{n['erratum']} further values are corrected (\verdict{{erratum}}, "
-                     r"Table~\ref{tab:corrections}); "
+        printed = [c for c in claims if c.get("origin", "printed") == "printed"]
+        lines = claim_lines(printed, certs)
+        n = {v: sum(c["verdict"] == v for c in printed) for v in ("erratum", "supported")}
+        shown_errata = sum(c["verdict"] == "erratum" and ln.find(anchor(c["id"])) >= 0
+                           for c in printed for ln in lines)
+        lines.append(rf"{n['erratum'] - shown_errata} further printed values are corrected "
+                     r"(\verdict{erratum}, Table~\ref{tab:corrections}); "
                      rf"{n['supported']} general statements are \verdict{{supported}}.")
+        others = [c for c in claims if c.get("origin", "printed") != "printed"]
+        counted = origin_counts(data, paper["id"])
+        if counted:
+            lines.append(r"\emph{Not printed, counted apart:} " + counted + ".")
+            lines += [r"\emph{(not printed)} " + ln for ln in claim_lines(
+                [c for c in others if c["verdict"] == "refuted"], certs)]
         out.append((paper["id"], lines))
     return out
 
@@ -155,7 +221,8 @@ def correction_groups(data: dict[str, Any]) -> list[list[dict[str, Any]]]:
     groups: list[list[dict[str, Any]]] = []
     by_key: dict[tuple[str, str], list[dict[str, Any]]] = {}
     for c in rows:
-        if c["verdict"] == "refuted" and "truth" not in c and c["kind"] not in SET_KINDS:
+        if (c["verdict"] == "refuted" and "truth" not in c and c["kind"] not in SET_KINDS
+                and c["kind"] not in CENTRAL_KINDS):
             key = (c["paper"], c["kind"])
             if key in by_key:
                 by_key[key].append(c)
@@ -190,19 +257,18 @@ def corrections_tex(data: dict[str, Any], certs: dict[str, dict]) -> str:
             body.append(rf"\multicolumn{{5}}{{@{{}}l}}{{\emph{{{SEVERITY_TEXT[sev].capitalize()}}}}}"
                         r" \\*")
             last = sev
-        src = SOURCE_TEXT.get(c.get("source") or "", "---")
+        src = SOURCE_TEXT.get(c.get("source") or source(c), "---")
         who = "Huang" if c["paper"].startswith("huang") else "Sun \\& Qi"
         loc = f"{who}: " + link(c, T.text(location_head(c)))
         if len(group) > 1:
             printed = list(dict.fromkeys(printed_tex(m, certs.get(m["id"])) for m in group))
-            fixed = (T.text(conclusion(c["note"])) + ", in "
-                     + ", ".join(link(m, T.code(place(m["id"]))) for m in group))
-            body.append(" & ".join([loc + f" ({len(group)} claims)", "; ".join(printed),
+            fixed = reason(c) + " In " + grouped(group) + "."
+            body.append(" & ".join([loc, "; ".join(printed),
                                     r"\verdict{refuted}: " + fixed, T.text(src), T.text(sev)])
                         + r" \\")
             continue
         if c["verdict"] == "refuted" and E.exact_sets(c, cert) is None:
-            fixed = T.text(conclusion(c["note"]))
+            fixed = reason(c)
         else:
             fixed = correction(c, cert)
         body.append(" & ".join([loc, printed_tex(c, cert), rf"\verdict{{{c['verdict']}}}: " + fixed,

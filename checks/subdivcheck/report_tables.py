@@ -48,14 +48,16 @@ def counts(data: dict[str, Any]) -> dict[str, dict[str, int]]:
 
 
 def summary_tex(data: dict[str, Any]) -> str:
-    """Counts by verdict, one row per paper."""
+    """Counts of the printed claims by verdict, one row per paper (the others are counted by
+    origin in the key findings)."""
     table = counts(data)
-    head = " & ".join([r"\textbf{Paper}", *(rf"\verdict{{{v}}}" for v in VERDICTS), "total"])
+    head = " & ".join([r"\textbf{Printed claims}", *(rf"\verdict{{{v}}}" for v in VERDICTS),
+                       "total"])
     rows = [" & ".join([rf"\hyperlink{{paper.{pid}}}{{{cite_name(p)}}}",
                         *(str(table[pid][v]) for v in VERDICTS), str(sum(table[pid].values()))])
             + r" \\" for p in data["papers"] for pid in [p["id"]]]
     total = " & ".join(["total", *(str(sum(n[v] for n in table.values())) for v in VERDICTS),
-                        str(len(data["claims"]))]) + r" \\"
+                        str(sum(sum(n.values()) for n in table.values()))]) + r" \\"
     return "\n".join([r"\begin{center}\small", r"\begin{tabular}{@{}l*{6}{r}@{}}", r"\toprule",
                       head + r" \\", r"\midrule", *rows, r"\midrule", total, r"\bottomrule",
                       r"\end{tabular}", r"\end{center}", ""])
@@ -87,7 +89,7 @@ def papers_list_tex(data: dict[str, Any]) -> str:
         said = ", ".join(rf"{n[v]} \verdict{{{v}}}" for v in VERDICTS if n[v])
         items.append(rf"\item {T.text(p['authors'])}, {T.text(p['title_zh'])} "
                      rf"(\emph{{{T.text(p['title_en'])}}}), {T.text(p['venue'])}: "
-                     rf"{sum(n.values())} claims" + (f": {said}." if said else "."))
+                     rf"{sum(n.values())} printed claims" + (f": {said}." if said else "."))
     return "\n".join([r"\begin{itemize}", *items, r"\end{itemize}", ""])
 
 

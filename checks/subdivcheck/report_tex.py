@@ -32,13 +32,16 @@ GBSN_BLOCKS = {*range(0x00, 0x05), *range(0x20, 0x27), *range(0x30, 0x33), *rang
 # In plain text: a Greek name or a letter as a word, with an optional one-token super- or
 # subscript (theta, C^0, T_e, sigma_a), else any one character.
 # A Greek name with trailing digits is indexed (alpha2 -> alpha_2).
-TEXT_TOKEN = re.compile(r"\b(%s|[A-Za-z])(?:([\^_])(-?[0-9]+|[A-Za-z])|(?<=[a-z]{2})([0-9]+))?\b|(.)"
+TEXT_TOKEN = re.compile(r"\b(%s|[A-Za-z])(?:([\^_])(-?[0-9]+|-?[A-Za-z])|(?<=[a-z]{2})([0-9]+))?\b|(.)"
                         % "|".join(GREEK), re.S)
 
 
 # A script group: ``x^{j/2}`` or ``z^(a-1)`` (short, no nested brackets).
 SCRIPT_GROUP = re.compile(r"(\b(?:%s)|[A-Za-z0-9)])\^(?:\{([A-Za-z0-9+\-/*,.()=]{1,24})\}|\(([A-Za-z0-9_+\-/* ]{1,16})\))" % "|".join(GREEK))
 SPELLING = {"Hoelder": "H\u00f6lder"}
+# Names of the checker's prose that stand for formulas: Huang's local matrices.
+MATH_WORDS = {"Dbarbar_k": r"\overline{\bar D}_k", "Dbar_k": r"\bar D_k", "Mbar": r"\bar M"}
+MATH_WORD = re.compile(r"\b(%s)\b" % "|".join(MATH_WORDS))
 TEXT_SPECIAL = re.compile(SCRIPT_GROUP.pattern + r"|\\([A-Za-z]+)(?![A-Za-z])")
 
 
@@ -51,6 +54,9 @@ def text(s: str) -> str:
     s = re.sub(r"(?<![A-Za-z])oo(?![A-Za-z])", "\u221e", s)  # sympy's infinity
     s = s.replace("<=", "\u2264").replace(">=", "\u2265")
     s = re.sub(r"([)\]]) U ([(\[])", "\\1 \u222a \\2", s)  # a union of intervals
+    if MATH_WORD.search(s):
+        pieces = MATH_WORD.split(s)
+        return "".join(rf"\({MATH_WORDS[x]}\)" if i % 2 else text(x) for i, x in enumerate(pieces))
     parts, last = [], 0
     for m in TEXT_SPECIAL.finditer(s):
         if m.group(4) is not None:  # a TeX symbol in prose (\lceil, \alpha): set as math

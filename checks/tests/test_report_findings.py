@@ -80,13 +80,37 @@ def test_corrections_are_ordered_by_severity_with_their_source() -> None:
 
 
 def test_refutations_without_sets_form_one_row_and_one_finding() -> None:
-    d = data(*(claim(f"p:remark1.s{i}", "refuted", kind="romani", location="Remark 1, on s",
+    d = data(*(claim(f"p:table1.row{i}.c", "refuted", kind="table_row",
+                     location="Section 4, Table 1, row 2",
                      note="Refuted as an error: a relabelling; more.") for i in range(3)))
     groups = K.correction_groups(d)
     assert [len(g) for g in groups] == [3]
     assert "(3 claims)" in K.corrections_tex(d, {})
     lines = dict(K.findings(d, {}))["p"]
     assert sum("a relabelling" in ln for ln in lines) == 1  # the note's conclusion, once
+
+
+def test_central_refutations_stand_alone_with_their_counterexample() -> None:
+    witness = "four_point at theta = 1/5: Step 4 holds at level 1"
+    d = data(*(claim(f"p:thm1.{d}", "refuted", kind="sufficiency", location=f"Theorem {d}",
+                     statement="If Step 4 holds, the scheme is C^k.", counterexample=witness,
+                     note="Counterexample: four_point at theta = 1/5.") for d in ("a", "b")),
+             claim("p:thm2.if", "open", kind="sufficiency", location="Theorem 2",
+                   note="No counterexample found (a finite search, not a proof). Searched: x."))
+    assert [len(g) for g in K.correction_groups(d)] == [1, 1]
+    lines = dict(K.findings(d, {}))["p"]
+    assert sum("the four-point scheme at" in ln for ln in lines) == 2
+    assert any("open" in ln and "No counterexample found" in ln for ln in lines)
+    assert r"\verdict{refuted}: Counterexample: the four-point scheme" in K.corrections_tex(d, {})
+
+
+def test_claims_not_printed_are_counted_apart_in_the_findings() -> None:
+    d = data(claim("p:a", "confirmed", origin="printed"),
+             claim("p:b", "refuted", origin="implied", kind="table_row",
+                   location="Section 4, Table 2, row 2", note="Counterexample: at 3."))
+    lines = dict(K.findings(d, {}))["p"]
+    assert any("counted apart" in ln and "1 implied" in ln for ln in lines)
+    assert [ln.startswith(r"\emph{(not printed)}") for ln in lines if "Table 2" in ln] == [True]
 
 
 def test_origins_are_counted_apart_or_said_to_be_missing() -> None:
