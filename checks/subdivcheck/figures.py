@@ -733,9 +733,11 @@ def overview_figure(paper: str, scheme: str, rows: dict[int, list[Lane]], name: 
 
 
 def summary_figure(paper: str, families: list[tuple[str, dict[int, list[Lane]], str,
-                                                    list[Fraction]]]) -> Figure:
-    """One row per continuity statement of the paper, its printed range scaled to [0, 1]: the
-    part where C^k is certified, where it is certified to fail, and Huang's criterion set."""
+                                                    list[Fraction]]],
+                   where: dict[str, str]) -> Figure:
+    """One row per continuity statement of the paper (labelled by its location in ``where``),
+    its printed range scaled to [0, 1]: the part where C^k is certified, where it is certified
+    to fail, and Huang's criterion set."""
     rows = []
     for scheme, levels, _, _ in families:
         for k, lanes in sorted(levels.items()):
@@ -759,7 +761,8 @@ def summary_figure(paper: str, families: list[tuple[str, dict[int, list[Lane]], 
                                 rf"(axis cs:{num(u1)},{num(lane)});")
         body.append(rf"\draw[published] (axis cs:0,{num(y + 0.25)}) -- (axis cs:1,{num(y + 0.25)});")
     ticks = ",".join(str(i + 1) for i in range(len(rows)))
-    labels = ",".join(rf"{{{T.code(place_name(cid))} ({T.code(scheme)}, $C^{{{k}}}$)}}"
+    labels = ",".join(rf"{{{T.text(where.get(cid, place_name(cid)))} "
+                      rf"({T.text(scheme.replace('_', ' '))}, $C^{{{k}}}$)}}"
                       for cid, scheme, k, *_ in rows)
     picture = "\n".join([
         r"\begin{tikzpicture}",
@@ -770,7 +773,7 @@ def summary_figure(paper: str, families: list[tuple[str, dict[int, list[Lane]], 
         *body, r"\end{axis}",
         rf"\node[legend below] at (current bounding box.south) {{{OVERVIEW_LEGEND}}};",
         r"\end{tikzpicture}"])
-    caption = (rf"Every continuity statement of {T.code(paper)}, its printed parameter range scaled to "
+    caption = (r"Every continuity statement of the paper, its printed parameter range scaled to "
                "one length (black): where $C^k$ is certified (green), where it is certified to "
                "fail (grey) and where Huang's criterion holds (blue, above). A grey bar inside "
                "the black one is a part of the printed range where the statement is false. "
@@ -899,7 +902,8 @@ def make(data: dict[str, Any], certs: dict[str, dict[str, Any]]) -> tuple[list[F
         except unexpected as e:
             messages.append(f"{paper}/{scheme}: limit-function figure ({e!r})")
     for paper, items in families.items():
-        figures.append(summary_figure(paper, items))
+        figures.append(summary_figure(paper, items, {
+            cid: c["location"].split(";")[0].split(" (")[0] for cid, c in claims.items()}))
     by_paper: dict[str, list[tuple[dict[str, Any], dict[str, Any]]]] = {}
     for cid, cert in sorted(certs.items()):
         if cert.get("kind") == "row_continuity":
@@ -912,4 +916,16 @@ def make(data: dict[str, Any], certs: dict[str, dict[str, Any]]) -> tuple[list[F
             continue
         if fig:
             figures.append(fig)
+    for c in data["claims"]:  # Sun & Qi's two-parameter rows (issue 13's ``region`` field)
+        if c.get("region"):
+            try:
+                figures += region_figures(c, certs.get(c["id"]))
+            except unexpected as e:
+                messages.append(f"{c['id']}: region figure ({e!r})")
     return figures, messages
+
+
+def region_figures(claim: dict[str, Any], cert: dict[str, Any] | None) -> list[Figure]:
+    """The figures of one claim's two-parameter ``region`` (the plane regions of a Sun & Qi row
+    where the scheme is C^k, per level): the hook for issue 13's figure, none until it lands."""
+    return []

@@ -210,6 +210,20 @@ def compact_tex(spans: list[Span]) -> str:
 
 # ------------------------------------------------------------------ matrices over Q[t]
 
+def sets_text(sets: ExactSets) -> str:
+    """The exact set in words as text-mode LaTeX: "not C^k for t in ...; C^k certified on ...;
+    undecided on ..." (the parts present)."""
+    k, var = sets.level, C.param_tex(sets.parameter)
+    out = []
+    if sets.fails:
+        out.append(rf"not $C^{{{k}}}$ for ${var} \in {union_tex(sets.fails)}$")
+    if sets.holds:
+        out.append(rf"$C^{{{k}}}$ certified on ${compact_tex(sets.holds)}$")
+    if sets.undecided:
+        out.append(rf"undecided on ${compact_tex(sets.undecided)}$")
+    return "; ".join(out)
+
+
 def univariate_tex(coeffs: list[Any], var: str) -> str:
     """A polynomial with rational coefficients (ascending, as strings or numbers) as math,
     highest power first, fractions with a slash (for matrix entries): ``2\\theta + 9/16``."""

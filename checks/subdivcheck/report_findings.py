@@ -80,19 +80,6 @@ def location_head(claim: dict[str, Any]) -> str:
 
 # ------------------------------------------------------------------ key findings
 
-def sets_line(claim: dict[str, Any], sets: E.ExactSets) -> str:
-    """"C^k fails on ...; certified on ..." for one line."""
-    k, var = sets.level, C.param_tex(sets.parameter)
-    out = []
-    if sets.fails:
-        out.append(rf"not $C^{{{k}}}$ for ${var} \in {E.union_tex(sets.fails)}$")
-    if sets.holds:
-        out.append(rf"$C^{{{k}}}$ certified on ${E.compact_tex(sets.holds)}$")
-    if sets.undecided:
-        out.append(rf"undecided on ${E.compact_tex(sets.undecided)}$")
-    return "; ".join(out)
-
-
 def grouped(claims: list[dict[str, Any]]) -> str:
     """Links to several claims by their locations, comma-separated, with their number."""
     return (", ".join(link(c, T.text(location_head(c))) for c in claims)
@@ -128,7 +115,7 @@ def claim_lines(claims: list[dict[str, Any]], certs: dict[str, dict]) -> list[st
         sets = E.exact_sets(c, certs.get(c["id"])) if c["verdict"] == "refuted" else None
         head = rf"\verdict{{{c['verdict']}}} {link(c, T.text(location_head(c)))}: "
         if sets is not None:
-            lines.append(head + rf"{T.text(c['statement'])} True: {sets_line(c, sets)}.")
+            lines.append(head + rf"{T.text(c['statement'])} True: {E.sets_text(sets)}.")
         elif c["kind"] in CENTRAL_KINDS:
             lines.append(head + T.text(first_sentence(c["statement"])) + " " + reason(c))
         elif re.search(r"\biff\b|if and only if", c["statement"]):
@@ -208,7 +195,7 @@ def findings_tex(data: dict[str, Any], certs: dict[str, dict]) -> str:
 def correction(claim: dict[str, Any], cert: dict | None) -> str:
     sets = E.exact_sets(claim, cert)
     if sets is not None:
-        return sets_line(claim, sets)
+        return E.sets_text(sets)
     return shown(claim, "derived", cert)
 
 
@@ -241,7 +228,8 @@ def corrections_tex(data: dict[str, Any], certs: dict[str, dict]) -> str:
     if not groups:
         return "No claim has the verdict \\verdict{erratum} or \\verdict{refuted}.\n"
     cols = "Location & As printed & Correction & Source & Severity \\\\ \\midrule"
-    head = [r"{\footnotesize\setlength{\tabcolsep}{3pt}\renewcommand{\arraystretch}{1.1}",
+    head = [r"\Needspace{16\baselineskip}",
+            r"{\footnotesize\setlength{\tabcolsep}{3pt}\renewcommand{\arraystretch}{1.1}",
             r"\begin{longtable}{@{}P{2.4cm}P{4.8cm}P{5.5cm}P{1.6cm}P{1.4cm}@{}}",
             r"\caption{Corrections, most severe first. Each location links to the claim's row, "
             r"where the note gives the reasons.}\label{tab:corrections}\\",
@@ -327,14 +315,16 @@ def exact_sets_tex(data: dict[str, Any], certs: dict[str, dict]) -> str:
             link(c, T.text(location_head(c))) + rf" ($C^{{{sets.level}}}$)",
             shown(c, "published", certs.get(c["id"])), criterion_tex(c, certs),
             rf"${var} \in {E.union_tex(sets.fails)}$" if sets.fails else "---",
-            rf"${E.compact_tex(sets.holds)}$" if sets.holds else "---",
+            (rf"${E.compact_tex(sets.holds)}$" if sets.holds else "---")
+            + (rf"; undecided on ${E.compact_tex(sets.undecided)}$" if sets.undecided else ""),
             rf"\verdict{{{c['verdict']}}}"]) + r" \\")
     if not families:
         return ""
     rows = []
     for (paper, scheme), lines in families.items():
         figure = (rf", Figure~\ref{{fig:overview:{paper}:{scheme}}}" if scheme else "")
-        rows += [rf"\multicolumn{{6}}{{@{{}}l}}{{\emph{{{T.code(scheme or paper)}}}{figure}}} \\*",
+        rows += [rf"\multicolumn{{6}}{{@{{}}l}}{{\emph{{{T.text((scheme or paper).replace('_', ' '))} "
+                 rf"scheme}}{figure}}} \\*",
                  *lines, r"\addlinespace"]
     head = (r"\toprule Statement & Printed & Huang's criterion & Fails (exact) & Certified & "
             r"Verdict \\ \midrule")
@@ -344,7 +334,7 @@ def exact_sets_tex(data: dict[str, Any], certs: dict[str, dict]) -> str:
         r"\caption{Exact smoothness sets of the continuity statements, by scheme family: the "
         r"printed range, the exact set where Huang's criterion (Step 4) holds, where the scheme "
         r"is certified not to be $C^k$ (exact ends), and where $C^k$ is certified (ends rounded "
-        r"inwards).}\label{tab:exactsets}\\",
+        r"inwards), with what lies between (undecided).}\label{tab:exactsets}\\",
         head + r"\endfirsthead", head + r"\endhead", r"\bottomrule\endlastfoot",
         *rows, r"\end{longtable}}", ""])
 

@@ -53,6 +53,7 @@ def text(s: str) -> str:
         s = s.replace(ascii_form, spelled)
     s = re.sub(r"(?<![A-Za-z])oo(?![A-Za-z])", "\u221e", s)  # sympy's infinity
     s = s.replace("<=", "\u2264").replace(">=", "\u2265")
+    s = re.sub(r"(?<=[0-9)])\*(?=[A-Za-z(])", " ", s)  # 32*theta^3: implicit product
     s = re.sub(r"([)\]]) U ([(\[])", "\\1 \u222a \\2", s)  # a union of intervals
     if MATH_WORD.search(s):
         pieces = MATH_WORD.split(s)

@@ -14,6 +14,7 @@ import re
 from typing import Any, Callable
 
 from . import report_certs as C
+from . import report_exact as E
 from . import report_tex as T
 
 SEPARATOR = r",\allowbreak "
@@ -117,7 +118,8 @@ def shown(claim: dict[str, Any], which: str, cert: dict | None) -> str:
     if romani:  # the checker's pair (missing factor, in error) of Remark 1, in words
         factor = T.grammar_tex(romani.group(1), sets=False) or T.text(romani.group(1))
         return (rf"Romani's $d_k$ lacks ${factor}$ in each factor; "
-                + ("in error" if romani.group(2) == "True" else "not in error"))
+                + ("in error" if romani.group(2) == "True" else
+                   "not in error on the invariant window of his $d_k$"))
     degrees = re.fullmatch(r"test (\d+), refinement (\d+)", plain or "") if kind == "lemma" else None
     if degrees:  # the checker's pair of reproduction degrees (the lemma's test, refinement)
         return (f"degree {degrees.group(1)} by the lemma's test, {degrees.group(2)} by direct "
@@ -132,6 +134,8 @@ def shown(claim: dict[str, Any], which: str, cert: dict | None) -> str:
             return T.math(C.set_tex(C.criterion_set(cert)))
         except (KeyError, TypeError, ValueError, IndexError):
             pass
+    if which == "derived" and claim.get("truth"):  # the exact set, undecided parts named
+        return E.sets_text(E.exact_sets(claim, cert))
     if which == "derived" and not tex and cert and cert.get("kind") == "continuity":
         try:
             typeset = C.certified_tex(cert)
