@@ -131,7 +131,7 @@ def claim_lines(claims: list[dict[str, Any]], certs: dict[str, dict]) -> list[st
         if c["verdict"] == "erratum" and (severity(c) == "result" if any(
                 "severity" in m for m in claims) else c["kind"] in RESULT_KINDS):
             lines.append(rf"\verdict{{erratum}} {link(c, T.text(location_head(c)))}: "
-                         rf"printed {shown(c, 'published', certs.get(c['id']))}, "
+                         rf"printed {printed_tex(c, certs.get(c['id']))}, "
                          rf"exact {shown(c, 'derived', certs.get(c['id']))}.")
     return lines
 

@@ -54,6 +54,8 @@ def text(s: str) -> str:
     s = re.sub(r"(?<![A-Za-z])oo(?![A-Za-z])", "\u221e", s)  # sympy's infinity
     s = s.replace("<=", "\u2264").replace(">=", "\u2265")
     s = re.sub(r"(?<=[0-9)])\*(?=[A-Za-z(])", " ", s)  # 32*theta^3: implicit product
+    s = re.sub(r"\b(\d+) ([a-z]+)\(s\)", lambda m: m[1] + " " + m[2] + ("" if m[1] == "1" else "s"),
+               s)  # "1 instance(s)" -> "1 instance"
     s = re.sub(r"([)\]]) U ([(\[])", "\\1 \u222a \\2", s)  # a union of intervals
     if MATH_WORD.search(s):
         pieces = MATH_WORD.split(s)
@@ -310,6 +312,17 @@ def checked_math(s: str) -> str | None:
     return WORD.sub(lambda m: r"\mathrm{%s}" % m.group(0), "".join(out).strip())
 
 
+def depth_ok(s: str) -> bool:
+    """Whether every ", " and "; " of ``s`` lies outside brackets (so splitting there keeps
+    each formula whole)."""
+    depth = 0
+    for i, ch in enumerate(s):
+        depth += (ch in "({[") - (ch in ")}]")
+        if depth and ch in ",;" and s[i + 1:i + 2] == " ":
+            return False
+    return True
+
+
 def printed(s: str) -> str:
     """The paper's text as printed: Chinese as text, the rest typeset as math where it passes
     :func:`checked_math`, else the whole text literally."""
@@ -320,8 +333,15 @@ def printed(s: str) -> str:
         trail = re.search(r"[\s,.;:]*$", piece[len(lead):]).group(0)
         core = piece[len(lead):len(piece) - len(trail)] if trail else piece[len(lead):]
         parts.append("".join(char(c) for c in lead))
-        if core and PROSE.search(core):  # words, not a formula: a transcriber's remark
-            parts.append(text(core))
+        if core and PROSE.search(core):  # words with formulas: each top-level clause alone
+            for clause in re.split(r"([,;]\s)", core) if depth_ok(core) else [core]:
+                if clause in (", ", "; "):
+                    parts.append(clause)
+                elif PROSE.search(clause):
+                    parts.append(text(clause))
+                else:
+                    typeset = checked_math(clause)
+                    parts.append(text(clause) if typeset is None else math(typeset))
         elif core:
             typeset = checked_math(core)
             if typeset is None:

@@ -127,3 +127,29 @@ def test_notes_print_sets_and_equations_readably() -> None:
 def test_lemma_degrees_in_words() -> None:
     claim = {"id": "p:lemma1", "kind": "lemma", "derived": "test 3, refinement 1", "derived_tex": None}
     assert V.shown(claim, "derived", None) == "degree 3 by the lemma's test, 1 by direct refinement"
+
+
+def test_a_printed_text_with_words_typesets_each_formula_clause() -> None:
+    tex = T.printed(r"\alpha_1 = \frac{1}{12}(3a - 1), plus the conditions of case 2; \alpha_2 = 0")
+    assert r"\frac" not in tex.split("$")[0] and tex.count("$") == 4  # two formulas as math
+    assert ", plus the conditions of case 2; " in tex
+
+
+def test_checker_prose_in_words_and_formulas() -> None:
+    assert T.text("1 instance(s), 2 eigenvalue(s)") == "1 instance, 2 eigenvalues"
+    assert T.text("root of 32*theta**3 - 1") == r"root of 32 \(\theta^{3}\) - 1"
+    assert T.text("rho(Dbar_k) < 1") == r"\(\rho\)(\(\bar D_k\)) \textless{} 1"
+    assert T.text("a^-k") == r"\(a^{-k}\)"
+
+
+def test_remark1_not_in_error_names_the_window() -> None:
+    claim = {"id": "p:remark1", "kind": "romani", "derived": "[z**2, False]", "derived_tex": None}
+    assert V.shown(claim, "derived", None).endswith("not in error on the invariant window of his $d_k$")
+
+
+def test_region_hook_is_called_only_for_claims_with_a_region(monkeypatch: pytest.MonkeyPatch) -> None:
+    seen: list[str] = []
+    monkeypatch.setattr(F, "region_figures", lambda c, cert: seen.append(c["id"]) or [])
+    data = {"papers": [], "claims": [{"id": "p:a", "paper": "p"},
+                                     {"id": "p:b", "paper": "p", "region": {"parameters": []}}]}
+    assert F.make(data, {}) == ([], []) and seen == ["p:b"]
