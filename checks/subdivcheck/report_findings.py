@@ -86,17 +86,11 @@ def grouped(claims: list[dict[str, Any]]) -> str:
             + f" ({len(claims)} claim{'s' if len(claims) > 1 else ''})")
 
 
-def scheme_words(s: str) -> str:
-    """A scheme's identifier in prose as words: "four_point" -> "the four-point scheme"."""
-    return re.sub(r"\b([a-z]+)_point((?:_[a-z0-9]+)*)\b",
-                  lambda m: f"the {m[1]}-point{m[2].replace('_', ' ')} scheme", s)
-
-
 def reason(claim: dict[str, Any]) -> str:
     """Why a claim without an exact set has its verdict: the certified counterexample of a
     refutation, else the checker's conclusion (an open claim: what could not be decided)."""
     if claim.get("counterexample"):
-        return "Counterexample: " + T.text(scheme_words(str(claim["counterexample"]))) + "."
+        return "Counterexample: " + T.text(T.scheme_words(str(claim["counterexample"]))) + "."
     said = conclusion(claim["note"])
     return T.text(said + ("" if said.endswith(".") else "."))
 

@@ -163,7 +163,7 @@ def claim_rows(claims: list[dict[str, Any]], certs: dict[str, dict], notes: dict
         if c["printed"]:
             detail.append(r"\emph{Printed:} " + printed_tex(c, cert))
         if c["note"]:
-            detail.append(r"\emph{Checker:} " + T.text(c["note"]))
+            detail.append(r"\emph{Checker:} " + T.text(T.scheme_words(c["note"])))
         if c.get("transcriber_note"):
             detail.append(r"\emph{Transcriber:} " + T.text(c["transcriber_note"]))
         links = [rf"\hyperlink{{note.{anchor(c['id'])}}}{{note below}}"] if c["id"] in notes \

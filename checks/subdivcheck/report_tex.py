@@ -90,6 +90,12 @@ def _text(s: str) -> str:
     return TEXT_TOKEN.sub(token, s)
 
 
+def scheme_words(s: str) -> str:
+    """A scheme's identifier in prose as words: "four_point" -> "the four-point scheme"."""
+    return re.sub(r"\b([a-z]+)_point((?:_[a-z0-9]+)*)\b",
+                  lambda m: f"the {m[1]}-point{m[2].replace('_', ' ')} scheme", s)
+
+
 def char(ch: str) -> str:
     """One character of plain text as LaTeX."""
     if ch in UNICODE_MATH:

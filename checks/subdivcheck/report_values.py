@@ -74,6 +74,26 @@ def scaled_sequence(items: list[str], cert: dict | None) -> str | None:
     return ("" if items[0].strip() == "1" else items[0] + r"\,") + braces(inner)
 
 
+def windows(items: list[str], cert: dict | None) -> str | None:
+    """``[[N, N-1], True]`` (the orders of the windows at the mark points, whether they are
+    invariant neighbourhoods) in words."""
+    orders = split_list(items[0]) if len(items) == 2 else None
+    if orders is None or items[1] not in (r"\text{True}", r"\text{False}"):
+        return None
+    return (r"\text{order%s } %s:\ \text{%sinvariant}" % ("s" if len(orders) > 1 else "",
+            ", ".join(orders), "" if items[1] == r"\text{True}" else "not "))
+
+
+def difference_spectrum(items: list[str], cert: dict | None) -> str | None:
+    """``[N - k - 1, (N - k - 2,) True]`` (the orders of the local matrices of d_k, whether the
+    spectrum of the scheme's local matrix is {1, ..., a^-k} and a^-k times theirs) in words."""
+    if len(items) < 2 or items[-1] not in (r"\text{True}", r"\text{False}"):
+        return None
+    return (r"\text{order%s } %s;\ \text{spectra related: %s}" % (
+        "s" if len(items) > 2 else "", ", ".join(items[:-1]),
+        "yes" if items[-1] == r"\text{True}" else "no"))
+
+
 LABELS: dict[str, Callable[[list[str], dict | None], str | None]] = {
     "construction": scaled_sequence,
     "mask": lambda items, cert: braces(items),
@@ -86,6 +106,8 @@ LABELS: dict[str, Callable[[list[str], dict | None], str | None]] = {
     "special_eigenvalues": eigenvalue_lists,
     "factorization": factorization,
     "special_criterion": special_level,
+    "windows": windows,
+    "difference_spectrum": difference_spectrum,
 }
 
 

@@ -153,3 +153,10 @@ def test_region_hook_is_called_only_for_claims_with_a_region(monkeypatch: pytest
     data = {"papers": [], "claims": [{"id": "p:a", "paper": "p"},
                                      {"id": "p:b", "paper": "p", "region": {"parameters": []}}]}
     assert F.make(data, {}) == ([], []) and seen == ["p:b"]
+
+
+def test_window_orders_in_words() -> None:
+    claim = {"id": "p:w", "kind": "windows", "published": "[[6, 5], True]",
+             "published_tex": r"[[6,\allowbreak 5],\allowbreak \text{True}]"}
+    shown = V.shown(claim, "published", None).replace(r"\allowbreak ", "")
+    assert shown == r"$\text{orders } 6, 5:\ \text{invariant}$"
