@@ -806,7 +806,7 @@ def rows_figure(paper: str, items: list[tuple[dict[str, Any], dict[str, Any]]]) 
             if entry.get("fixed"):  # a slice of a row with several free parameters
                 continue
             j = entry.get("j")
-            title = T.code(place_name(claim["id"]).removesuffix(".continuity")) + (
+            title = T.text(claim["location"].split(";")[0].split(" (")[0]) + (
                 f", $j = {int(j)}$" if j is not None else "")
             cells.append(overview_axis(slice_rows(entry), str(entry.get("parameter") or "t"),
                                        [], title, lane_cm=0.25, lane_labels=False))

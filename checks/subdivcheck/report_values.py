@@ -156,7 +156,7 @@ def shown(claim: dict[str, Any], which: str, cert: dict | None) -> str:
             return T.math(C.set_tex(C.criterion_set(cert)))
         except (KeyError, TypeError, ValueError, IndexError):
             pass
-    if which == "derived" and claim.get("truth"):  # the exact set, undecided parts named
+    if which == "derived" and kind == "continuity" and claim.get("truth"):  # undecided named
         return E.sets_text(E.exact_sets(claim, cert))
     if which == "derived" and not tex and cert and cert.get("kind") == "continuity":
         try:
