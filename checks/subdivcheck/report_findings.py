@@ -158,11 +158,13 @@ def findings(data: dict[str, Any], certs: dict[str, dict]) -> list[tuple[str, li
         printed = [c for c in claims if c.get("origin", "printed") == "printed"]
         lines = claim_lines(printed, certs)
         n = {v: sum(c["verdict"] == v for c in printed) for v in ("erratum", "supported")}
-        shown_errata = sum(c["verdict"] == "erratum" and ln.find(anchor(c["id"])) >= 0
-                           for c in printed for ln in lines)
-        lines.append(rf"{n['erratum'] - shown_errata} further printed values are corrected "
-                     r"(\verdict{erratum}, Table~\ref{tab:corrections}); "
-                     rf"{n['supported']} general statements are \verdict{{supported}}.")
+        shown_errata = sum(c["verdict"] == "erratum" and any(
+            "{" + anchor(c["id"]) + "}" in ln for ln in lines) for c in printed)
+        further = n["erratum"] - shown_errata
+        lines.append(rf"{further} further printed value{'s are' if further != 1 else ' is'} "
+                     r"corrected (\verdict{erratum}, Table~\ref{tab:corrections}); "
+                     rf"{n['supported']} general statement{'s are' if n['supported'] != 1 else ' is'}"
+                     r" \verdict{supported}.")
         others = [c for c in claims if c.get("origin", "printed") != "printed"]
         counted = origin_counts(data, paper["id"])
         if counted:

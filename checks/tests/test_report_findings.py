@@ -138,3 +138,12 @@ def test_a_printed_text_that_cannot_be_typeset_is_shown_as_transcribed() -> None
               derived="1/3")
     tex = K.corrections_tex(data(c), {})
     assert "textbackslash" not in tex and "as transcribed" in tex  # not the literal markup
+
+
+def test_further_errata_are_counted_without_those_shown() -> None:
+    d = data(claim("p:sec2.1.step4", "erratum", kind="step4", severity="misprint"),
+             claim("p:sec2.1.step4.sufficiency", "refuted", kind="sufficiency",
+                   counterexample="x = 1"),
+             claim("p:thm4.4.criterion", "erratum", kind="criterion", severity="result"))
+    lines = dict(K.findings(d, {}))["p"]
+    assert any(ln.startswith("1 further printed value is corrected") for ln in lines)
