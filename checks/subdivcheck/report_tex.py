@@ -48,7 +48,7 @@ TEXT_SPECIAL = re.compile(SCRIPT_GROUP.pattern + r"|\\([A-Za-z]+)(?![A-Za-z])")
 def text(s: str) -> str:
     """Plain text as LaTeX: specials escaped, Greek names and simple scripts set in math
     (``x^2``, ``x**2``, ``z^{j/2}``)."""
-    s = re.sub(r"\s+", " ", s.replace("**", "^")).strip()
+    s = re.sub(r"\s+", " ", re.sub(r"(?<=[\w)])\*\*(?=[\w(-])", "^", s)).strip()
     for ascii_form, spelled in SPELLING.items():
         s = s.replace(ascii_form, spelled)
     s = re.sub(r"(?<![A-Za-z])oo(?![A-Za-z])", "\u221e", s)  # sympy's infinity

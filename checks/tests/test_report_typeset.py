@@ -160,3 +160,7 @@ def test_window_orders_in_words() -> None:
              "published_tex": r"[[6,\allowbreak 5],\allowbreak \text{True}]"}
     shown = V.shown(claim, "published", None).replace(r"\allowbreak ", "")
     assert shown == r"$\text{orders } 6, 5:\ \text{invariant}$"
+
+
+def test_a_label_of_stars_is_not_a_power() -> None:
+    assert T.text("condition (**) on m") == "condition (**) on m"
