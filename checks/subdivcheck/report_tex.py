@@ -41,6 +41,8 @@ SCRIPT_GROUP = re.compile(r"(\b(?:%s)|[A-Za-z0-9)])\^(?:\{([A-Za-z0-9+\-/*,.()=]
 SPELLING = {"Hoelder": "H\u00f6lder"}
 # Names of the checker's prose that stand for formulas: Huang's local matrices.
 MATH_WORDS = {"Dbarbar_k": r"\overline{\bar D}_k", "Dbar_k": r"\bar D_k", "Mbar": r"\bar M"}
+SUM = re.compile(r"\bsum_(?:\{([a-z0-9=+\-]{1,12})\}|\(([a-z0-9=+\-]{1,12})\)|([a-z]))"
+                 r"(?:\^(?:\{([a-z0-9+\-]{1,8})\}|([a-z0-9]+)))?")
 MATH_WORD = re.compile(r"\b(%s)\b" % "|".join(MATH_WORDS))
 TEXT_SPECIAL = re.compile(SCRIPT_GROUP.pattern + r"|\\([A-Za-z]+)(?![A-Za-z])")
 
@@ -57,9 +59,17 @@ def text(s: str) -> str:
     s = re.sub(r"\b(\d+) ([a-z]+)\(s\)", lambda m: m[1] + " " + m[2] + ("" if m[1] == "1" else "s"),
                s)  # "1 instance(s)" -> "1 instance"
     s = re.sub(r"([)\]]) U ([(\[])", "\\1 \u222a \\2", s)  # a union of intervals
+    if SUM.search(s):  # sum_{k=2}^i, sum_(k=1)^3, sum_j: a summation sign with its limits
+        out, last = [], 0
+        for m in SUM.finditer(s):
+            low, high = next(g for g in m.groups()[:3] if g), m.group(4) or m.group(5)
+            out += [spaced(s[last:m.start()]),
+                    rf"\(\sum_{{{low}}}" + (rf"^{{{high}}}" if high else "") + r"\)"]
+            last = m.end()
+        return "".join(out) + spaced(s[last:])
     if MATH_WORD.search(s):
         pieces = MATH_WORD.split(s)
-        return "".join(rf"\({MATH_WORDS[x]}\)" if i % 2 else text(x) for i, x in enumerate(pieces))
+        return "".join(rf"\({MATH_WORDS[x]}\)" if i % 2 else spaced(x) for i, x in enumerate(pieces))
     parts, last = [], 0
     for m in TEXT_SPECIAL.finditer(s):
         if m.group(4) is not None:  # a TeX symbol in prose (\lceil, \alpha): set as math
@@ -72,6 +82,13 @@ def text(s: str) -> str:
             parts += [_text(s[last:m.start()]), rf"\({base}^{{{script}}}\)"]
         last = m.end()
     return "".join(parts) + _text(s[last:])
+
+
+def spaced(s: str) -> str:
+    """:func:`text` of a piece of a sentence, keeping a space at either end."""
+    if not s.strip():
+        return " " if s else ""
+    return (" " if s[0].isspace() else "") + text(s) + (" " if s[-1].isspace() else "")
 
 
 def _text(s: str) -> str:

@@ -164,3 +164,7 @@ def test_window_orders_in_words() -> None:
 
 def test_a_label_of_stars_is_not_a_power() -> None:
     assert T.text("condition (**) on m") == "condition (**) on m"
+
+
+def test_a_sum_in_prose_is_a_summation_sign() -> None:
+    assert T.text("as sum_{k=2}^i k, (sum_j a)") == r"as \(\sum_{k=2}^{i}\) k, (\(\sum_{j}\) a)"
