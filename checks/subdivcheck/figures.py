@@ -734,8 +734,9 @@ def overview_figure(paper: str, scheme: str, rows: dict[int, list[Lane]], name: 
 
 def summary_figure(paper: str, families: list[tuple[str, dict[int, list[Lane]], str,
                                                     list[Fraction]]],
-                   where: dict[str, str]) -> Figure:
-    """One row per continuity statement of the paper (labelled by its location in ``where``),
+                   where: dict[str, str], author: str) -> Figure:
+    """One row per continuity statement of the paper of ``author`` (labelled by its location
+    in ``where``),
     its printed range scaled to [0, 1]: the part where C^k is certified, where it is certified
     to fail, and Huang's criterion set."""
     rows = []
@@ -773,7 +774,7 @@ def summary_figure(paper: str, families: list[tuple[str, dict[int, list[Lane]], 
         *body, r"\end{axis}",
         rf"\node[legend below] at (current bounding box.south) {{{OVERVIEW_LEGEND}}};",
         r"\end{tikzpicture}"])
-    caption = (r"Every continuity statement of the paper, its printed parameter range scaled to "
+    caption = (rf"Every continuity statement of {T.text(author)}'s paper, its printed parameter range scaled to "
                "one length (black): where $C^k$ is certified (green), where it is certified to "
                "fail (grey) and where Huang's criterion holds (blue, above). A grey bar inside "
                "the black one is a part of the printed range where the statement is false. "
@@ -903,7 +904,9 @@ def make(data: dict[str, Any], certs: dict[str, dict[str, Any]]) -> tuple[list[F
             messages.append(f"{paper}/{scheme}: limit-function figure ({e!r})")
     for paper, items in families.items():
         figures.append(summary_figure(paper, items, {
-            cid: c["location"].split(";")[0].split(" (")[0] for cid, c in claims.items()}))
+            cid: c["location"].split(";")[0].split(" (")[0] for cid, c in claims.items()},
+            next((p["authors"].split(",")[0].split()[0] for p in data["papers"]
+                  if p["id"] == paper and p.get("authors")), paper)))
     by_paper: dict[str, list[tuple[dict[str, Any], dict[str, Any]]]] = {}
     for cid, cert in sorted(certs.items()):
         if cert.get("kind") == "row_continuity":

@@ -120,7 +120,9 @@ def claim_lines(claims: list[dict[str, Any]], certs: dict[str, dict]) -> list[st
     for (kind, head), members in groups.items():
         lines.append(rf"\verdict{{refuted}} {T.text(head)}: "
                      rf"{T.text(first_sentence(members[0]['statement']))} "
-                     rf"{reason(members[0])} In {grouped(members)}.")
+                     rf"{reason(members[0])} In {grouped(members)}."
+                     + (" Their exact sets, one per axis slice of the free parameters, are in "
+                        "their rows." if any(m.get("slice_truths") for m in members) else ""))
     for c in claims:
         if c["verdict"] == "erratum" and (severity(c) == "result" if any(
                 "severity" in m for m in claims) else c["kind"] in RESULT_KINDS):
@@ -162,9 +164,10 @@ def findings(data: dict[str, Any], certs: dict[str, dict]) -> list[tuple[str, li
             "{" + anchor(c["id"]) + "}" in ln for ln in lines) for c in printed)
         further = n["erratum"] - shown_errata
         lines.append(rf"{further} further printed value{'s are' if further != 1 else ' is'} "
-                     r"corrected (\verdict{erratum}, Table~\ref{tab:corrections}); "
-                     rf"{n['supported']} general statement{'s are' if n['supported'] != 1 else ' is'}"
-                     r" \verdict{supported}.")
+                     r"corrected (\verdict{erratum}, Table~\ref{tab:corrections})"
+                     + (rf"; {n['supported']} general statement"
+                        rf"{'s are' if n['supported'] != 1 else ' is'} \verdict{{supported}}"
+                        if n["supported"] else "") + ".")
         others = [c for c in claims if c.get("origin", "printed") != "printed"]
         counted = origin_counts(data, paper["id"])
         if counted:
