@@ -61,13 +61,18 @@ KINDS: dict[str, set[str]] = {
     # a statement that cannot be decided from what is available (a text we do not have); `reason`
     # says why, the verdict is `open`, and there is no certificate
     "unavailable": {"reason"},
+    # background statements (kinds/background.py): B-spline limits, stencil sums, Huang's Remark 6
+    "bspline": {"factor", "base"},
+    "stencil_sums": {"holds"},
+    "tradeoff": {"at", "precision", "continuity"},
+    "column_indexing": {"row"},
 }
 #: kinds whose claims need no scheme (statements about formulas)
-SCHEMELESS = {"proof", "pseudo_spline", "unavailable"}
+SCHEMELESS = {"proof", "pseudo_spline", "unavailable", "bspline"}
 #: kinds checked without a certificate
 NO_CERTIFICATE = {"unavailable"}
 #: kinds whose claim names several schemes (option ``schemes``, a list of scheme keys) instead of one
-MULTI_SCHEME = {"romani", "sufficiency", "necessity"}
+MULTI_SCHEME = {"romani", "sufficiency", "necessity", "stencil_sums", "tradeoff"}
 CLAIM_FIELDS = ("id", "kind", "origin", "location", "printed", "statement", "published")
 #: Where a claim comes from (checks/FORMAT.md, "Origins and verdicts"): ``printed`` (the paper states
 #: it; ``printed`` quotes it), ``implied`` (the paper relies on it without stating it), ``cited`` (quoted

@@ -26,7 +26,7 @@ from .exact import CertificateError
 from .expr import ParseError
 from .kinds import criterion, factorization, point_smoothness, precision, smoothness, spectrum, structure
 from .kinds import proof, pseudo_spline, row_smoothness, symbol
-from .kinds import construction, difference, iff, method, reach
+from .kinds import background, construction, difference, iff, method, reach
 from .outcome import VERDICTS, Outcome
 from .progress import Progress
 from .transcription import MULTI_SCHEME, NO_CERTIFICATE, ORIGINS, Claim, SchemeEntry, Transcription, TranscriptionError, load
@@ -66,10 +66,16 @@ COMPARE: dict[str, Compare] = {
     # Huang 2006: Theorems 1-2, Step 4 and Section 1.2 read as printed, "C^k iff criterion" (kinds/iff.py)
     "sufficiency": iff.compare_sufficiency,
     "necessity": iff.compare_necessity,
+    # statements of the introductions, Section 1.1 and Remark 6 (kinds/background.py)
+    "bspline": background.compare_bspline,
+    "stencil_sums": background.compare_stencil_sums,
+    "tradeoff": background.compare_tradeoff,
+    "column_indexing": background.compare_column_indexing,
 }
 #: kinds whose certificate names, per instance, other claims (by these keys, each key the kind of the
 #: claim named) whose certificates the checker reads and passes on as ``referenced``
-REFERENCES: dict[str, tuple[str, ...]] = {"necessity": ("criterion", "continuity")}
+REFERENCES: dict[str, tuple[str, ...]] = {"necessity": ("criterion", "continuity"),
+                                          "tradeoff": ("precision", "max_continuity", "special_continuity")}
 
 
 class CheckError(RuntimeError):

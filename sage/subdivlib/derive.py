@@ -11,7 +11,7 @@ from typing import Any, Callable
 
 from sage.all__sagemath_modules import QQ
 
-from . import construction, difference, encode, iff, smoothness
+from . import background, construction, difference, encode, iff, smoothness
 from .criterion import criterion_set, decide_at, leading_divisor
 from .definitions import Definitions, Question, load_definitions
 from .factorization import factorize, special_values
@@ -263,6 +263,8 @@ DERIVATIONS: dict[str, Callable[[Analysis, Question], dict]] = {
     "windows": difference.windows_certificate,
     "rules": difference.rules_certificate,
     "construction": construction.construction_certificate,
+    "bspline": lambda analysis, question: background.bspline_data(question),
+    "column_indexing": mask_certificate,
 }
 
 
@@ -279,6 +281,8 @@ MULTI_SCHEME: dict[str, Callable[[dict[str, Analysis], Question], dict]] = {
     "romani": romani_certificate,
     "sufficiency": iff.sufficiency_certificate,
     "necessity": iff.necessity_certificate,
+    "stencil_sums": background.stencil_sums_certificate,
+    "tradeoff": background.tradeoff_certificate,
 }
 
 

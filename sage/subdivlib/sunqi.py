@@ -15,9 +15,9 @@ from typing import Any
 
 from sage.all__sagemath_modules import QQ, PolynomialRing
 
-from . import encode, leibniz, pseudo_spline, smoothness
+from . import background, encode, leibniz, pseudo_spline, smoothness
 from .definitions import Definitions, DefinitionError, Question, load_definitions
-from .derive import Analysis, criterion_cells
+from .derive import Analysis, criterion_cells, precision_certificate
 from .scheme import Scheme
 from .reproduction_symbol import (Symbol, generation, multiplicity, perturbation, refinement,
                                   reproduction_order, rise, ring_of, solve_primal)
@@ -407,6 +407,10 @@ def derive(transcription: Path, out_dir: Path) -> int:
                     body = lemma_data(q, base)
                 elif q.kind == "row_continuity":
                     body = continuity_data(q, rows[q.id], certificates)
+                elif q.kind == "bspline":  # Riesenfeld (the introduction): checks/subdivcheck/kinds/background.py
+                    body = background.bspline_data(q)
+                elif q.kind == "precision":  # e.g. the pseudo-splines of the introduction
+                    body = precision_certificate(Analysis(Scheme.from_definition(base.definition)), q)
                 else:
                     raise DefinitionError(f"{transcription}: claim {q.id}: unknown kind {q.kind!r}")
             except (KeyError, ValueError) as error:

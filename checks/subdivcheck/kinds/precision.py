@@ -2,6 +2,8 @@
 ``sum_i m_{r - a i} i^e = (r/a)^e`` for ``r = 0..a-1`` and ``e <= d`` (primal parametrization)."""
 from __future__ import annotations
 
+from dataclasses import replace
+
 import sympy
 
 from .. import exact
@@ -46,6 +48,10 @@ def compare(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome:
     derived_degree = special.get(value, generic) if value is not None else generic
     published = sympy.Integer(claim.published["degree"])
     where = f"at {scheme.parameter} = {value}" if value is not None else f"for general {scheme.parameter}"
-    return decide(claim, published == derived_degree, published, sympy.Integer(derived_degree),
-                  f"Degree of polynomial reproduction {where}, by refining samples of 1, x, ..., x^d.",
-                  f"The scheme reproduces polynomials of degree {derived_degree} {where}.")
+    outcome = decide(claim, published == derived_degree, published, sympy.Integer(derived_degree),
+                     f"Degree of polynomial reproduction {where}, by refining samples of 1, x, ..., x^d.",
+                     f"The scheme reproduces polynomials of degree {derived_degree} {where}.")
+    if claim.options.get("general") and outcome.verdict == "confirmed":  # one instance of a general statement
+        return replace(outcome, verdict="supported",
+                       note=f"{outcome.note} One instance of a general statement, which it supports.")
+    return outcome

@@ -5,7 +5,7 @@ import sympy
 
 from .. import exact
 from ..local import build, huang_orders
-from ..outcome import Outcome, decide, require
+from ..outcome import Outcome, decide, published_rational, require
 from ..transcription import Claim, SchemeEntry, TranscriptionError, expression
 
 
@@ -39,13 +39,18 @@ def width(scheme: SchemeEntry) -> int:
 def mask(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome:
     require(certificate.get("width") == width(scheme), "width differs from the mask")
     derived = index0(scheme)
+    at = ""
+    if "at" in claim.published:  # a member of the family (e.g. the Dubuc-Deslauriers schemes)
+        value = published_rational(claim, "at")
+        derived = [sympy.expand(c.subs(sympy.Symbol(scheme.parameter), value)) for c in derived]
+        at = f" at {scheme.parameter} = {value}"
     raw = claim.published["mask"]
     if not isinstance(raw, list):
         raise TranscriptionError(f"{claim.id}: published.mask must be a list")
     published = [expression(v, {scheme.parameter}, f"{claim.id}: published.mask[{i}]") for i, v in enumerate(raw)]
     equal = len(published) == len(derived) and all(sympy.expand(p - d) == 0 for p, d in zip(published, derived))
-    return decide(claim, equal, published, derived, "Mask of the printed rules, written from index 0.",
-                  "The printed mask differs from the mask of the printed rules.")
+    return decide(claim, equal, published, derived, f"Mask of the printed rules{at}, written from index 0.",
+                  f"The printed mask differs from the mask of the printed rules{at}.")
 
 
 def width_claim(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome:
