@@ -42,7 +42,7 @@ ALTERATIONS = {
                        "the published symbol gives [2/27, 4/9, 8/9, 16/27]"),
     "dd4 member": (C + "intro.dd4.mask", '"9/16", "1"', '"8/16", "1"', "erratum",
                    "The printed mask differs from the mask of the printed rules at theta = 1/16."),
-    "dd6 degree": (C + "intro.dd6.reproduction", "degree = 5", "degree = 4", "erratum",
+    "dd6 degree": (C + "intro.dd6.reproduction", "degree = 5,", "degree = 4,", "erratum",
                    "The scheme reproduces polynomials of degree 5 at theta = 3/256."),
     "stencil sums": (C + "sec1.1.stencil_sums", "holds = true", "holds = false", "erratum",
                      "sum_i m_(ai+l) = 1 for every l"),
