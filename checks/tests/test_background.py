@@ -86,3 +86,14 @@ def test_column_indexing(workspace, capsys):
     assert workspace.check() == 0
     assert workspace.verdicts()[claim_id]["verdict"] == "confirmed"
     workspace.reject(claim_id, set_in(["width"], 6), "width differs from the mask", capsys)
+
+
+def test_general_statements_are_supported(workspace):
+    """Riesenfeld's B-splines of every degree (checked for n = 1..5: binomial masks over 2^n) and the
+    pseudo-splines' degree 2l + 1 are general statements: `supported` on their instances."""
+    riesenfeld, pseudo = "sun_qi2023:intro.riesenfeld", "sun_qi2023:intro.pseudo_spline.l2"
+    assert workspace.check(riesenfeld, pseudo) == 0
+    v = workspace.verdicts()
+    assert v[riesenfeld]["verdict"] == "supported" and v[riesenfeld]["origin"] == "cited"
+    assert "[1/8, 1/2, 3/4, 1/2, 1/8]" in v[riesenfeld]["derived"]
+    assert v[pseudo]["verdict"] == "supported" and v[pseudo]["derived"] == "5"
