@@ -18,6 +18,8 @@ CORRUPTIONS = {
                     "the stencil sums of four_point differ from its mask"),
     "stencil mask": (C + "sec1.1.stencil_sums", set_in(["schemes", 2, "mask", "coeffs", 0], ["2"]),
                      "the certificate's mask is not the mask of the printed rules"),
+    "tradeoff instances": (C + "sec4.tradeoff", set_in(["instances", 0, "precision"], C + "remark6.special_precision"),
+                           "the certificate's instances are not the claim's"),
 }
 
 

@@ -23,6 +23,7 @@ from .. import exact
 from ..outcome import Outcome, published_rational, require, show
 from ..transcription import Claim, SchemeEntry, TranscriptionError, expression
 from . import point_smoothness, precision, reach
+from .structure import index0, verify_mask, width
 
 X = sympy.Symbol("x")
 Z = sympy.Symbol("z")
@@ -72,13 +73,13 @@ def compare_bspline(claim: Claim, scheme: SchemeEntry | None, certificate: dict)
     for n, spline in zip(degrees, certificate["splines"]):
         c = verify_two_scale(n, spline)
         derived.append(c)
-        if published_coefficients(claim, n) != c:
-            differ.append(f"degree {n}: the published symbol gives {show(published_coefficients(claim, n))}")
+        printed = published_coefficients(claim, n)
+        if printed != c:
+            differ.append(f"degree {n}: the published symbol gives {show(printed)}")
         facts.append(f"N_{n}(x) = sum_k c_k N_{n}(2x - k) with c = {show(c)}")
     note = "; ".join(facts) + " (exactly, and for no other c: the N_n(2x - k) are independent)"
     if scheme is not None:
-        low, high = min(scheme.mask), max(scheme.mask)
-        mask = [scheme.mask[i].as_expr() if i in scheme.mask else sympy.Integer(0) for i in range(low, high + 1)]
+        mask = index0(scheme)
         require(len(degrees) == 1, "a bspline claim on a scheme names one degree")
         require(mask == derived[0], f"the mask of {scheme.key} is {show(mask)}, not the two-scale coefficients")
         note += f"; the mask of the rules of {scheme.key} is c (up to a shift), so its limit function is N_{degrees[0]}"
@@ -95,8 +96,6 @@ def stencil_sums(scheme: SchemeEntry) -> list[sympy.Expr]:
 
 
 def compare_stencil_sums(claim: Claim, schemes: dict[str, SchemeEntry], certificate: dict) -> Outcome:
-    from .structure import verify_mask
-
     entries = {e["scheme"]: e for e in certificate["schemes"]}
     require(sorted(entries) == sorted(schemes), "the certificate does not cover the listed schemes")
     failing = []
@@ -117,7 +116,10 @@ def compare_stencil_sums(claim: Claim, schemes: dict[str, SchemeEntry], certific
 
 
 def compare_tradeoff(claim: Claim, schemes: dict[str, SchemeEntry], certificate: dict) -> Outcome:
-    (entry,) = certificate["instances"]
+    keys = ("scheme", "precision", "max_continuity", "special_continuity")
+    named = [{key: str(i.get(key)) for key in keys} for i in claim.options["instances"]]
+    require(certificate["instances"] == named and len(named) == 1, "the certificate's instances are not the claim's")
+    entry = named[0]
     scheme = schemes[entry["scheme"]]
     referenced = certificate["referenced"]
     at = published_rational(claim, "at")
@@ -151,8 +153,6 @@ def compare_column_indexing(claim: Claim, scheme: SchemeEntry, certificate: dict
     m_{n-ak}`` up to the origin of the indices). A published row index ``r(a, k, i)`` is right when
     ``r - ak - i`` is a constant; otherwise two ``i`` share a row, and the formula forces their mask
     entries to be equal."""
-    from .structure import index0, width
-
     require(certificate.get("width") == width(scheme), "width differs from the mask")
     a, k, i = sympy.symbols("a k i")
     row = expression(claim.published["row"], {"a", "k", "i"}, f"{claim.id}: published.row")
