@@ -141,7 +141,7 @@ def main(argv: list[str] | None = None) -> int:
         chosen.append((t, c, json.loads(path.read_text())))
     results, by_kind = [], defaultdict(lambda: defaultdict(list))
     for t, claim, data in chosen:
-        scheme = t.schemes.get(claim.scheme)
+        scheme = verdicts.schemes_of(claim, t.schemes)
         status, original = check(claim, scheme, data, args.timeout)
         if status != "ok":
             print(f"{claim.id}: the committed certificate does not check: {original}", file=sys.stderr)

@@ -167,7 +167,8 @@ def _entry(claim: Claim, outcome: Outcome, certificate: str | None) -> dict:
             **outcome.extra}
 
 
-def _schemes_of(claim: Claim, schemes: dict[str, SchemeEntry]) -> SchemeEntry | dict[str, SchemeEntry] | None:
+def schemes_of(claim: Claim, schemes: dict[str, SchemeEntry]) -> SchemeEntry | dict[str, SchemeEntry] | None:
+    """The scheme a claim is about, or for a kind in MULTI_SCHEME the listed schemes by key."""
     if claim.kind in MULTI_SCHEME:
         return {key: schemes[key] for key in claim.options["schemes"]}
     return schemes.get(claim.scheme)
@@ -180,7 +181,7 @@ def _check_in_worker(path: str, claim_id: str, proofs: Path) -> dict:
     """One claim, in a worker process that loads (once) the transcription it belongs to."""
     transcription = _LOADED.get(path) or _LOADED.setdefault(path, load(Path(path)))
     claim = next(c for c in transcription.claims if c.id == claim_id)
-    return check_claim(claim, _schemes_of(claim, transcription.schemes), proofs)
+    return check_claim(claim, schemes_of(claim, transcription.schemes), proofs)
 
 
 def run(papers: Path, proofs: Path, only: set[str] | None = None, jobs: int = 1,
@@ -212,7 +213,7 @@ def run(papers: Path, proofs: Path, only: set[str] | None = None, jobs: int = 1,
                 raise
     else:
         for t, claim in tasks:
-            claims.append(check_claim(claim, _schemes_of(claim, t.schemes), proofs))
+            claims.append(check_claim(claim, schemes_of(claim, t.schemes), proofs))
             progress.done(claim.paper)
     progress.close()
     claims.sort(key=lambda c: c["id"])

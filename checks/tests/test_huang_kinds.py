@@ -50,7 +50,7 @@ CORRUPTIONS = {
     "romani: Romani's d_k": (C + "remark1", lambda d: d["schemes"][3]["levels"][0]["romani"].__setitem__(
         "low", d["schemes"][3]["levels"][0]["romani"]["low"] + 1)),
     "romani: mixed invariance": (C + "remark1", set_in(["schemes", 0, "levels", 1, "matrices", 0, "mixed_invariant"], True)),
-    "romani: a scheme's mask": (C + "remark1", lambda d: d["schemes"][0]["mask"]["coeffs"][0].__setitem__(0, ["1"])),
+    "romani: a scheme's mask": (C + "remark1", lambda d: d["schemes"][0]["mask"]["coeffs"][0].__setitem__(0, "1")),
     "romani: a scheme dropped": (C + "remark1", lambda d: d["schemes"].pop(4)),
     "windows: invariance": (C + "thm2.windows.four_point_ternary", set_in(["orders", 1, "invariant"], False)),
     "windows: mark point": (C + "thm2.windows.three_point_ternary", set_in(["orders", 0, "mark"], "midpoint")),
@@ -97,6 +97,8 @@ CAUGHT_BY = {
     'max level: special decision': 'decision at 3/256, level 4 differs',
     'max level: witness': 'Step 4 does not hold at the witness 1/5',
     "romani: Romani's d_k": "Romani's d_0 differs",
+    "romani: a scheme's mask": "scheme four_point: the certificate's mask is not the mask of the printed rules",
+    "romani: a scheme dropped": "one entry per listed scheme, in order",
     'romani: mixed invariance': 'window invariance decisions differ',
     'romani: transition matrix': "a transition matrix of romani's d_2 differs",
     'romani: window': 'windows of D_k',

@@ -65,6 +65,7 @@ def _claims() -> str:
 [[claims]]
 id = "textbook:{scheme}.c{level}"
 kind = "continuity"
+origin = "example"
 scheme = "{scheme}"
 level = {level}
 location = "textbook"
@@ -213,12 +214,12 @@ CAUGHT_BY = {
     'point: divisibility': 'divisibility by sigma^2 at 2/9 differs',
     'point: polytope norm': 'gamma on',
     'point: refuting word': 'characteristic polynomial of T_[1, 1, 1] differs at theta = 0',
-    'polytope vertex altered': 'gamma on',
+    'polytope vertex altered': 'T_0 maps vertex 0 to norm',
     'reach: criterion level': 'the certificate must give the sets of every level above the claim',
     'reach: top-level cover': 'the certified union differs from the union of the verified pieces',
     'row: a higher class altered': 'slice the row, C^2: the certified union differs',
     'row: classes out of order': 'the classes must be the levels above, in order',
-    'row: family member relabelled': "slice j = 8: the certificate's mask is not the mask of the printed rules",
+    'row: family member relabelled': "slice j = 10: the certificate's mask is not the mask of the printed rules",
     'row: free parameters': 'the free parameters differ',
     'row: slice mask': "slice the row: the certificate's mask is not the mask of the printed rules",
     'row: slice refutation': 'slice the row: characteristic polynomial of T_[0, 1] differs',
