@@ -39,6 +39,7 @@ from subdivcheck.transcription import load  # noqa: E402
 ENVELOPE = {"format", "claim", "kind", "scheme"}
 RATIONAL = re.compile(r"-?\d+(/\d+)?")
 DECIMAL = re.compile(r"-?\d+\.\d+")
+REFERENCE = re.compile(r"[a-z_0-9]+:[\w.]*?(\d+)[a-z_.]*")  # another claim's id: its number is changed
 Path_ = tuple  # a path into the JSON: keys and list indices
 
 
@@ -57,6 +58,8 @@ def numeric_leaves(value: Any, path: Path_ = ()) -> Iterator[tuple[Path_, Any]]:
     elif isinstance(value, str) and value.split() and all(
             RATIONAL.fullmatch(t) or DECIMAL.fullmatch(t) for t in value.split()):
         yield path, value
+    elif isinstance(value, str) and REFERENCE.fullmatch(value):
+        yield path, value
 
 
 def field_kind(path: Path_) -> str:
@@ -64,10 +67,13 @@ def field_kind(path: Path_) -> str:
 
 
 def bump(value: Any) -> Any:
-    """The numerator (or integer part) plus one: for an int, a rational string, a decimal, or the
-    first of several space-separated numbers."""
+    """The numerator (or integer part) plus one: for an int, a rational string, a decimal, the
+    first of several space-separated numbers, or the number in another claim's id."""
     if isinstance(value, int):
         return value + 1
+    reference = REFERENCE.fullmatch(value)
+    if reference:
+        return value[:reference.start(1)] + str(int(reference.group(1)) + 1) + value[reference.end(1):]
     first, *rest = value.split(" ")
     if DECIMAL.fullmatch(first):
         whole, _, digits = first.partition(".")
@@ -92,10 +98,15 @@ def _alarm(*_: object) -> None:
 
 
 def check(claim, scheme, data: dict, timeout: int) -> tuple[str, Any]:
-    """``("ok", entry)`` or ``("error", message)`` or ``("timeout", None)``, checked alone."""
+    """``("ok", entry)`` or ``("error", message)`` or ``("timeout", None)``: the claim checked with
+    ``data`` as its certificate, beside the committed certificates of the same paper (linked, for the
+    kinds that re-verify the certificates of other claims)."""
     with tempfile.TemporaryDirectory() as folder:
         path = verdicts.certificate_path(Path(folder), claim.id)
         path.parent.mkdir(parents=True)
+        for committed in sorted(verdicts.certificate_path(ROOT / "proofs", claim.id).parent.glob("*.json")):
+            if committed.name != path.name:
+                (path.parent / committed.name).symlink_to(committed)
         path.write_text(json.dumps(data))
         signal.signal(signal.SIGALRM, _alarm)
         signal.alarm(timeout)

@@ -26,10 +26,9 @@ def test_published_values_never_reach_the_prover(tmp_path):
     """Altering published values leaves the certificates byte-identical. Only the claims whose
     entries the alteration changes are derived (the others are `make reproduce`'s business)."""
     source = (ROOT / "checks" / "papers" / "huang2006.toml").read_text()
-    altered = source.replace("1/4", "1/5").replace('"1/16"', '"1/17"').replace("k = 1", "k = 9")
-    head, *blocks = altered.split("\n[[claims]]\n")
-    assert head == source.split("\n[[claims]]\n")[0]  # the definitions are not altered
-    changed = [b for b, o in zip(blocks, source.split("\n[[claims]]\n")[1:]) if b != o]
+    head, *originals = source.split("\n[[claims]]\n")  # the definitions stay as they are
+    blocks = [b.replace("1/4", "1/5").replace('"1/16"', '"1/17"').replace("k = 1", "k = 9") for b in originals]
+    changed = [b for b, o in zip(blocks, originals) if b != o]
     assert len(changed) >= 10
     (tmp_path / "huang2006.toml").write_text(head + "".join("\n[[claims]]\n" + b for b in changed))
     result = derive(tmp_path / "proofs", tmp_path / "huang2006.toml")
