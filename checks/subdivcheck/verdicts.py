@@ -157,13 +157,11 @@ def check_claim(claim: Claim, scheme: SchemeEntry | dict[str, SchemeEntry], proo
 
 def _entry(claim: Claim, outcome: Outcome, certificate: str | None) -> dict:
     judgement = {"source": claim.source, "severity": claim.severity} if outcome.verdict == "erratum" else {}
-    # kinds that still append the transcriber's note to their own (smoothness, point_smoothness)
-    note = outcome.note.removesuffix(f" Transcriber: {claim.note}") if claim.note else outcome.note
     return {"id": claim.id, "paper": claim.paper, "location": claim.location, "statement": claim.statement,
             "kind": claim.kind, "origin": claim.origin, "printed": claim.printed, "verdict": outcome.verdict,
             "published": outcome.published, "derived": outcome.derived,
             "published_tex": outcome.published_tex, "derived_tex": outcome.derived_tex,
-            "certificate": certificate, "note": note, "transcriber_note": claim.note, **judgement,
+            "certificate": certificate, "note": outcome.note, "transcriber_note": claim.note, **judgement,
             **outcome.extra}
 
 

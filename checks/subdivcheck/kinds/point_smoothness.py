@@ -72,6 +72,4 @@ def compare(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome:
     note = (f"At {scheme.parameter} = {show(at)}: JSR < 1 certified by a polytope norm for the difference schemes "
             f"of {levels}; {why}")
     note += f" (necessity: {stability or 'C^0 needs none'})." if necessary else "."
-    if claim.note:
-        note = f"{note} Transcriber: {claim.note}"
     return Outcome(verdict, published, derived, None, None, note)

@@ -403,8 +403,6 @@ def compare(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome:
     holder = "; ".join(text for _, text in facts["holder"])
     if holder:
         note += f" Hoelder exponent -log_{scheme.arity} JSR(m/sigma^n) at {name} = {holder}."
-    if claim.note:
-        note = f"{note} Transcriber: {claim.note}"
     return Outcome(verdict, str(claim.published["set"]), derived, _set_tex(published), None, note,
                    {"truth": truth(facts, parts, name, k == 0 or stability is not None)})
 
