@@ -199,7 +199,8 @@ def write_fragments(data: dict[str, Any], verdicts: Path, proofs: Path, out: Pat
                      "findings.tex": K.findings_tex(data, certs) + "".join(
                          f.tex() for f in figures if f.label.startswith("fig:summary:")),
                      "corrections.tex": K.corrections_tex(data, certs),
-                     "origins.tex": K.origins_tex(data), "exactsets.tex": K.exact_sets_tex(data, certs),
+                     "origins.tex": K.origins_tex(data), "exactsets.tex": K.exact_sets_tex(
+                         data, certs, frozenset(f.label for f in figures)),
                      "worked.tex": K.worked_tex(data, certs, proofs),
                      "matrices.tex": K.matrices_tex(data, certs),
                      "macros.tex": R.macros_tex(data, certs),

@@ -299,7 +299,8 @@ def criterion_tex(claim: dict[str, Any], certs: dict[str, dict]) -> str:
     return "$" + E.union_tex(spans) + "$"
 
 
-def exact_sets_tex(data: dict[str, Any], certs: dict[str, dict]) -> str:
+def exact_sets_tex(data: dict[str, Any], certs: dict[str, dict],
+                   figures: frozenset[str] = frozenset()) -> str:
     """Per scheme family (a heading row pointing to its overview figure), one row per
     continuity claim: the printed range, Huang's criterion set, where the scheme is certified
     not to be C^k (exact ends, from ``truth`` or the certificate), where C^k is certified."""
@@ -321,7 +322,8 @@ def exact_sets_tex(data: dict[str, Any], certs: dict[str, dict]) -> str:
         return ""
     rows = []
     for (paper, scheme), lines in families.items():
-        figure = (rf", Figure~\ref{{fig:overview:{paper}:{scheme}}}" if scheme else "")
+        label = f"fig:overview:{paper}:{scheme}"
+        figure = rf", Figure~\ref{{{label}}}" if label in figures else ""
         rows += [rf"\multicolumn{{6}}{{@{{}}l}}{{\emph{{{T.text((scheme or paper).replace('_', ' '))} "
                  rf"scheme}}{figure}}} \\*",
                  *lines, r"\addlinespace"]

@@ -149,10 +149,11 @@ def claim_rows(claims: list[dict[str, Any]], certs: dict[str, dict], notes: dict
     lines = [r"{\small",
              r"\begin{longtable}{@{}P{3.1cm}%sP{1.45cm}P{2.55cm}@{}}" % (
                  r"P{\dimexpr(\linewidth-7.1cm-8\tabcolsep)/2\relax}" * 2),
+             # the header on the first page only, no feet: a table that ends where a page ends
+             # would otherwise carry its repeated header alone to the next page (longtable)
              r"\toprule",
              rf"Claim & Published & Derived & Verdict & Certificate \\",
-             r"\midrule\endhead", r"\midrule\multicolumn{5}{r@{}}{\emph{continued}}\endfoot",
-             r"\bottomrule\endlastfoot"]
+             r"\midrule\endfirsthead", r"\endhead"]
     rows = []
     for c in claims:
         cert = certs.get(c["id"])
@@ -178,7 +179,20 @@ def claim_rows(claims: list[dict[str, Any]], certs: dict[str, dict], notes: dict
             rf"\verdict{{{c['verdict']}}}", T.code(certificate) if certificate else "---"])
             + r" \\*" + "\n" + r"\multicolumn{5}{@{}>{\raggedright\arraybackslash"
             r"\footnotesize}p{\textwidth}@{}}{\leftskip=1em %s} \\" % r"\quad ".join(detail))
+    if rows:  # the closing rule stays with the last row
+        rows[-1] = rows[-1][:-2] + r"\\*\bottomrule"
     return "\n".join([*lines, "\n\\midrule[0.2pt]\n".join(rows), r"\end{longtable}}", ""])
+
+
+def heading_space(claims: list[dict[str, Any]], prose: bool) -> int:
+    """Lines to keep free for a section heading: with its table's header and first claim (an
+    estimate from the length of that claim's texts), so the heading never ends a page alone."""
+    if prose or not claims:
+        return 8
+    c = claims[0]
+    chars = sum(len(str(c.get(k) or "")) for k in ("statement", "printed", "note",
+                                                   "transcriber_note"))
+    return min(30, 6 + chars // 150)
 
 
 def paper_tex(paper: dict[str, Any], claims: list[dict[str, Any]], certs: dict[str, dict],
@@ -219,7 +233,7 @@ def paper_tex(paper: dict[str, Any], claims: list[dict[str, Any]], certs: dict[s
         heading = (f"\\S{s.number}\\quad " if s.number else "") + s.title
         zh = rf"\quad{{\normalfont {s.title_zh}}}" if s.title_zh else ""
         bookmark = f"{s.number} " + re.sub(r"[$^{}]", "", s.title)
-        lines += [r"\needspace{8\baselineskip}",
+        lines += [rf"\needspace{{{heading_space(s.claims, bool(prose))}\baselineskip}}",
                   rf"\subsection*{{\texorpdfstring{{{heading}{zh}}}{{{bookmark}}}}}",
                   rf"\addcontentsline{{toc}}{{subsection}}{{{heading}}}"]
         if prose:

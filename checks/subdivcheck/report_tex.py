@@ -149,7 +149,7 @@ def math(s: str) -> str:
     s = unfrac(re.sub(r"\\(?:left|right|middle)(?![A-Za-z])\s*\.?", "", s))
     s = re.sub(r"(?<![\\A-Za-z])(True|False)(?![A-Za-z])",
                lambda m: r"\text{%s}" % m.group(1).lower(), s)
-    s = s.replace(r"\allowbreak", "")
+    s = re.sub(r"([,;])\s*\\allowbreak\s*", r"\1", s)  # re-added below, once
     out, depth = [], 0
     for tok in re.findall(r"\\[A-Za-z]+\s*|\\.|.", s, re.S):
         depth += (tok == "{") - (tok == "}")
@@ -264,7 +264,7 @@ def checked_math(s: str) -> str | None:
             if re.match(r"[A-Za-z0-9)}\]]", before) and re.match(r"[A-Za-z0-9\\(]", after) \
                     and not re.match(r"\\(?:cdot|times|le|ge|leq|geq|ne|neq|to|in|pm|mp|cup|"
                                      r"cap|approx|quad|qquad|right)\b", tokens[i + 1]):
-                out.append(r"\ ")
+                out.append(r"\ \allowbreak ")  # a visible gap, where a line may end
             i += 1
             continue
         if tok in "^_":
@@ -455,7 +455,7 @@ def algebraic(poly: list[Fraction], lo: Fraction, hi: Fraction, approx: str | No
                 (f" {q}" if q != 1 else " ") + rf"\sqrt{{{f}}}"
             num = num.replace("  ", " ").strip()
             return num if den == 1 else rf"\frac{{{num}}}{{{den}}}"
-    return rf"\text{{the real root}}\approx {sig(algebraic_value(poly, lo, hi))}\text{{ of }} " \
+    return rf"\text{{the real root}}\approx {sig(algebraic_value(poly, lo, hi))}\text{{ of }}\allowbreak " \
         + poly_tex(poly, var)
 
 

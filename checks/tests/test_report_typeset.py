@@ -56,7 +56,7 @@ def test_algebraic_numbers_as_fractions_radicals_or_roots() -> None:
     root = T.algebraic([f(-5, 262144), f(64, 262144), f(768, 262144), f(-16384, 262144), f(1)],
                        f(0), f(1, 10), "0.0123456789")
     words, decimal, poly = re.fullmatch(r"(\\text\{the real root\}\\approx) ([0-9.]+)"
-                                        r"\\text\{ of \} (.*)", root).groups()
+                                        r"\\text\{ of \}\\allowbreak (.*)", root).groups()
     assert poly == "262144x^{4} - 16384x^{3} + 768x^{2} + 64x - 5"
     p = lambda x: 262144 * x**4 - 16384 * x**3 + 768 * x**2 + 64 * x - 5  # noqa: E731
     d = Fraction(decimal)  # 7 significant digits: the root is within one unit of the last
