@@ -32,24 +32,77 @@ GBSN_BLOCKS = {*range(0x00, 0x05), *range(0x20, 0x27), *range(0x30, 0x33), *rang
 # In plain text: a Greek name or a letter as a word, with an optional one-token super- or
 # subscript (theta, C^0, T_e, sigma_a), else any one character.
 # A Greek name with trailing digits is indexed (alpha2 -> alpha_2).
-TEXT_TOKEN = re.compile(r"\b(%s|[A-Za-z])(?:([\^_])(-?[0-9]+|-?[A-Za-z])|(?<=[a-z]{2})([0-9]+))?\b|(.)"
+TEXT_TOKEN = re.compile(r"\b(%s|[A-Za-z])(?:([\^_])(-?[0-9]+|-?[A-Za-z])|(?<=[a-z]{2})([0-9]+)"
+                        r"|(?<=\b[A-Z])([0-9]))?\b|(.)"
                         % "|".join(GREEK), re.S)
 
 
-# A script group: ``x^{j/2}`` or ``z^(a-1)`` (short, no nested brackets).
-SCRIPT_GROUP = re.compile(r"(\b(?:%s)|[A-Za-z0-9)])\^(?:\{([A-Za-z0-9+\-/*,.()=]{1,24})\}|\(([A-Za-z0-9_+\-/* ]{1,16})\))" % "|".join(GREEK))
+# A script group: ``x^{j/2}``, ``z^(a-1)``, ``m_(ai+l)``, ``P_{3i+1}`` (short, no nested
+# brackets). A parenthesised superscript before an argument, or on m or S, is an order or a
+# derivative and keeps its parentheses: ``a^(5)(1)``, ``m^(1)``, ``S^(k)(1)``.
+# one script: braced, bracketed, or a single token (m_i^(k), P^j_k, a^-k)
+BRACED, BRACKETED, TOKEN = (r"\{([A-Za-z0-9+\-/*,.\(\)=<'\s]{1,24})\}", r"\(([A-Za-z0-9_+\-/*,=<\s]{1,16})\)",
+                            r"(-?[A-Za-z0-9])(?![A-Za-z0-9])")
+SCRIPT = rf"([\^_])(?:{BRACED}|{BRACKETED}|{TOKEN})"
+SCRIPT_GROUP = re.compile(r"(\b(?:%s)|(?<![A-Za-z])[A-Za-z]|[0-9)])((?:%s){1,2})(?=(\()?)" % (
+    "|".join(GREEK), re.sub(r"(?<!\\)\((?![?\]])", "(?:", SCRIPT)))  # its groups not captured
 SPELLING = {"Hoelder": "H\u00f6lder"}
 # Names of the checker's prose that stand for formulas: Huang's local matrices.
-MATH_WORDS = {"Dbarbar_k": r"\overline{\bar D}_k", "Dbar_k": r"\bar D_k", "Mbar": r"\bar M"}
-SUM = re.compile(r"\bsum_(?:\{([a-z0-9=+\-]{1,12})\}|\(([a-z0-9=+\-]{1,12})\)|([a-z]))"
+MATH_WORDS = {"Dbarbar_k": r"\overline{\bar D}_k", "Dbar_k": r"\bar D_k", "Mbar": r"\bar M",
+              "chi_Dbar": r"\chi_{\bar D}", "chi_Mbar": r"\chi_{\bar M}"}
+SUM = re.compile(r"\b(sum|prod)_(?:\{([a-z0-9=+\-<\u2264]{1,12})\}|\(([a-z0-9=+\-<\u2264]{1,12})\)|([a-z]))"
                  r"(?:\^(?:\{([a-z0-9+\-]{1,8})\}|([a-z0-9]+)))?")
 MATH_WORD = re.compile(r"\b(%s)\b" % "|".join(MATH_WORDS))
+# Functions of the checker's prose set as formulas: ceil(w/(a-1)), sqrt(21), log_2.
+CALL = re.compile(r"\b(ceil|floor|sqrt)\(|\blog_(\d+)\b|\b([A-Za-z])\^\((?=[^()]*\()|\bsqrt (\d+)\b")
 TEXT_SPECIAL = re.compile(SCRIPT_GROUP.pattern + r"|\\([A-Za-z]+)(?![A-Za-z])")
 
 
+def _closing(s: str, i: int) -> int:
+    """The index of the parenthesis closing the one opened just before s[i], or -1."""
+    depth = 1
+    for j in range(i, len(s)):
+        depth += (s[j] == "(") - (s[j] == ")")
+        if depth == 0:
+            return j
+    return -1
+
+
+def _formula(s: str) -> str:
+    """A short formula of the prose (the argument of ceil or sqrt) as math, no $."""
+    out = re.sub(r"\b(%s)\b" % "|".join(GREEK), r"\\\1 ", s.replace("*", " "))
+    return out.replace("\u2264", r"\le ").replace("\u2265", r"\ge ")
+
+
+def _first_formula(s: str) -> tuple[int, int, str] | None:
+    """The first formula-like piece of prose: (start, end, math without $), or None."""
+    hits = [m for m in (SUM.search(s), MATH_WORD.search(s), CALL.search(s)) if m]
+    if not hits:
+        return None
+    m = min(hits, key=lambda h: h.start())
+    if m.re is SUM:  # sum_{k=2}^i, sum_(k=1)^3, prod_(i<=k): the sign with its limits
+        low, high = next(g for g in m.groups()[1:4] if g), m.group(5) or m.group(6)
+        return m.start(), m.end(), (rf"\{m.group(1)}_{{{_formula(low)}}}"
+                                    + (rf"^{{{high}}}" if high else ""))
+    if m.re is MATH_WORD:
+        return m.start(), m.end(), MATH_WORDS[m.group(1)]
+    if m.group(2):
+        return m.start(), m.end(), rf"\log_{{{m.group(2)}}}"
+    if m.group(4):
+        return m.start(), m.end(), rf"\sqrt{{{m.group(4)}}}"
+    close = _closing(s, m.end())
+    if close < 0:
+        return None
+    inner, name = _formula(s[m.end():close]), m.group(1)
+    if m.group(3):  # a superscript with brackets inside: a^(-k(N-k-1))
+        return m.start(), close + 1, rf"{m.group(3)}^{{{inner}}}"
+    math_ = rf"\sqrt{{{inner}}}" if name == "sqrt" else rf"\l{name} {inner}\r{name}"
+    return m.start(), close + 1, math_
+
+
 def text(s: str) -> str:
-    """Plain text as LaTeX: specials escaped, Greek names and simple scripts set in math
-    (``x^2``, ``x**2``, ``z^{j/2}``)."""
+    """Plain text as LaTeX: specials escaped, Greek names, simple scripts (``x^2``, ``x**2``,
+    ``z^{j/2}``, ``m_(ai+l)``, ``A0`` as A_0), sums and ``ceil``, ``sqrt``, ``log_2`` set in math."""
     s = re.sub(r"\s+", " ", re.sub(r"(?<=[\w)])\*\*(?=[\w(-])", "^", s)).strip()
     for ascii_form, spelled in SPELLING.items():
         s = s.replace(ascii_form, spelled)
@@ -59,17 +112,10 @@ def text(s: str) -> str:
     s = re.sub(r"\b(\d+) ([a-z]+)\(s\)", lambda m: m[1] + " " + m[2] + ("" if m[1] == "1" else "s"),
                s)  # "1 instance(s)" -> "1 instance"
     s = re.sub(r"([)\]]) U ([(\[])", "\\1 \u222a \\2", s)  # a union of intervals
-    if SUM.search(s):  # sum_{k=2}^i, sum_(k=1)^3, sum_j: a summation sign with its limits
-        out, last = [], 0
-        for m in SUM.finditer(s):
-            low, high = next(g for g in m.groups()[:3] if g), m.group(4) or m.group(5)
-            out += [spaced(s[last:m.start()]),
-                    rf"\(\sum_{{{low}}}" + (rf"^{{{high}}}" if high else "") + r"\)"]
-            last = m.end()
-        return "".join(out) + spaced(s[last:])
-    if MATH_WORD.search(s):
-        pieces = MATH_WORD.split(s)
-        return "".join(rf"\({MATH_WORDS[x]}\)" if i % 2 else spaced(x) for i, x in enumerate(pieces))
+    found = _first_formula(s)
+    if found:
+        start, end, tex_ = found
+        return spaced(s[:start]) + rf"\({tex_}\)" + spaced(s[end:])
     parts, last = [], 0
     for m in TEXT_SPECIAL.finditer(s):
         if m.group(4) is not None:  # a TeX symbol in prose (\lceil, \alpha): set as math
@@ -77,9 +123,14 @@ def text(s: str) -> str:
                 continue
             parts += [_text(s[last:m.start()]), rf"\(\{m.group(4)}\)"]
         else:
-            base, script = m.group(1), m.group(2) or m.group(3).replace(" ", "")
+            base, scripts = m.group(1), ""
+            for op, braced, bracketed, single in re.findall(SCRIPT, m.group(2)):
+                script = _formula((braced or bracketed or single).strip())
+                if op == "^" and bracketed and (m.group(3) or base in ("m", "S")):
+                    script = f"({script})"  # an order or a derivative: m^(1), a^(5)(1)
+                scripts += f"{op}{{{script}}}"
             base = "\\" + base if base in GREEK else base
-            parts += [_text(s[last:m.start()]), rf"\({base}^{{{script}}}\)"]
+            parts += [_text(s[last:m.start()]), rf"\({base}{scripts}\)"]
         last = m.end()
     return "".join(parts) + _text(s[last:])
 
@@ -93,9 +144,11 @@ def spaced(s: str) -> str:
 
 def _text(s: str) -> str:
     def token(m: re.Match[str]) -> str:
-        base, op, script, index, ch = m.groups()
+        base, op, script, index, capital_index, ch = m.groups()
         if ch is not None:
             return char(ch)
+        if capital_index is not None:  # A0, M2, T4: Sun and Qi's indexed names
+            return rf"\({base}_{{{capital_index}}}\)"
         if index is not None:
             if base not in GREEK:
                 return base + index
