@@ -732,17 +732,23 @@ def overview_figure(paper: str, scheme: str, rows: dict[int, list[Lane]], name: 
                   f"Overview of {T.code(scheme)}", {})
 
 
+SUMMARY_LEGEND = (r"\textcolor{lvl1!75}{\rule[-0.2ex]{1.4em}{1.4ex}} certified $C^k$ \quad "
+                  r"\textcolor{lvl3!80}{\rule[-0.2ex]{1.4em}{1.4ex}} certified not $C^k$ "
+                  r"(the statement is false there) \quad "
+                  r"\textcolor{black!15}{\rule[-0.2ex]{1.4em}{1.4ex}} undecided")
+
+
 def summary_figure(paper: str, families: list[tuple[str, dict[int, list[Lane]], str,
                                                     list[Fraction]]],
-                   where: dict[str, str], author: str) -> Figure:
-    """One row per continuity statement of the paper of ``author`` (labelled by its location
-    in ``where``),
-    its printed range scaled to [0, 1]: the part where C^k is certified, where it is certified
-    to fail, and Huang's criterion set."""
+                   where: dict[str, str], author: str, verdicts: dict[str, str]) -> Figure:
+    """One bar per continuity statement of the paper of ``author`` (labelled by its location
+    in ``where``, its verdict at the right): its printed range scaled to [0, 1], coloured where
+    C^k is certified, where it is certified to fail, and undecided elsewhere."""
     rows = []
     for scheme, levels, _, _ in families:
         for k, lanes in sorted(levels.items()):
-            derived = {ln.style: ln.spans for ln in lanes if ln.style != "published"}
+            derived = {ln.style: ln.spans for ln in lanes
+                       if ln.style in ("proved, lvl1", "refuted")}
             for ln in lanes:
                 ends = [e for span in ln.spans for e in span]
                 if ln.style != "published" or not ends or None in ends:
@@ -752,33 +758,39 @@ def summary_figure(paper: str, families: list[tuple[str, dict[int, list[Lane]], 
     for cid, scheme, k, p0, p1, derived in rows:
         y += 1
         width = p1 - p0
-        for style, spans in derived.items():
-            lane = y + {"criterion": -0.22, "proved, lvl1": 0.0, "refuted": 0.0}[style]
-            for lo, hi in spans:
+        body.append(rf"\fill[black!15] (axis cs:0,{num(y - 0.32)}) rectangle "
+                    rf"(axis cs:1,{num(y + 0.32)});")
+        for style, colour in (("proved, lvl1", "lvl1!75"), ("refuted", "lvl3!80")):
+            for lo, hi in derived.get(style, []):
                 u0 = max(0.0, ((p0 if lo is None else lo) - p0) / width)
                 u1 = min(1.0, ((p1 if hi is None else hi) - p0) / width)
                 if u0 < u1:
-                    body.append(rf"\draw[{style}] (axis cs:{num(u0)},{num(lane)}) -- "
-                                rf"(axis cs:{num(u1)},{num(lane)});")
-        body.append(rf"\draw[published] (axis cs:0,{num(y + 0.25)}) -- (axis cs:1,{num(y + 0.25)});")
+                    body.append(rf"\fill[{colour}] (axis cs:{num(u0)},{num(y - 0.32)}) rectangle "
+                                rf"(axis cs:{num(u1)},{num(y + 0.32)});")
+        verdict = verdicts.get(cid, "")
+        body.append(rf"\node[anchor=west, font=\small\sffamily, text=verdict-{verdict}] at "
+                    rf"(axis cs:1.02,{num(y)}) {{{verdict}}};")
     ticks = ",".join(str(i + 1) for i in range(len(rows)))
-    labels = ",".join(rf"{{{T.text(where.get(cid, place_name(cid)))} "
-                      rf"({T.text(scheme.replace('_', ' '))}, $C^{{{k}}}$)}}"
+    labels = ",".join(rf"{{{T.text(where.get(cid, place_name(cid)))}: "
+                      rf"{T.text(scheme.replace('_', '-'))}, $C^{{{k}}}$}}"
                       for cid, scheme, k, *_ in rows)
     picture = "\n".join([
         r"\begin{tikzpicture}",
-        rf"\begin{{axis}}[overviewaxis, width=0.5\textwidth, height={0.4 * y + 1.6:.2f}cm, "
-        rf"xmin=-0.03, xmax=1.03, ymin=0.4, ymax={y + 0.6}, y dir=reverse, ytick={{{ticks}}}, "
-        rf"yticklabels={{{labels}}}, ylabel={{}}, xtick={{0,0.25,0.5,0.75,1}}, "
-        rf"xticklabels={{lower end,,middle,,upper end}}, xlabel={{the printed range}}]",
+        rf"\begin{{axis}}[overviewaxis, width=0.4\textwidth, height={0.55 * y + 1.4:.2f}cm, "
+        rf"xmin=0, xmax=1, ymin=0.4, ymax={y + 0.6}, y dir=reverse, ytick={{{ticks}}}, "
+        rf"yticklabels={{{labels}}}, ylabel={{}}, yticklabel style={{font=\small}}, "
+        rf"xtick={{0,0.5,1}}, xticklabels={{lower end,middle,upper end}}, "
+        rf"xlabel={{the printed range of the statement}}]",
         *body, r"\end{axis}",
-        rf"\node[legend below] at (current bounding box.south) {{{OVERVIEW_LEGEND}}};",
+        rf"\node[legend below, font=\small] at (current bounding box.south) {{{SUMMARY_LEGEND}}};",
         r"\end{tikzpicture}"])
-    caption = (rf"Every continuity statement of {T.text(author)}'s paper, its printed parameter range scaled to "
-               "one length (black): where $C^k$ is certified (green), where it is certified to "
-               "fail (grey) and where Huang's criterion holds (blue, above). A grey bar inside "
-               "the black one is a part of the printed range where the statement is false. "
-               "Each family's overview figure shows the same on the parameter's own axis.")
+    caption = (rf"Every continuity statement of {T.text(author)}'s paper (``$S$ is $C^k$ for the "
+               "parameter in a printed range''), its printed range scaled to one bar: green "
+               "where $C^k$ is certified (JSR below 1), red where it is certified to fail "
+               r"($\rho(T_w) \ge 1$), so the statement is false there, and grey where neither "
+               "is certified (thin slivers at the ends of the certified pieces). Each family's "
+               "overview figure shows the same on the parameter's own axis, with the set where "
+               "Huang's criterion holds.")
     return Figure(f"fig:summary:{paper}:all", [], picture, caption,
                   "Summary of the continuity statements", {})
 
@@ -906,7 +918,8 @@ def make(data: dict[str, Any], certs: dict[str, dict[str, Any]]) -> tuple[list[F
         figures.append(summary_figure(paper, items, {
             cid: c["location"].split(";")[0].split(" (")[0] for cid, c in claims.items()},
             next((p["authors"].split(",")[0].split()[0] for p in data["papers"]
-                  if p["id"] == paper and p.get("authors")), paper)))
+                  if p["id"] == paper and p.get("authors")), paper),
+            {cid: c["verdict"] for cid, c in claims.items()}))
     by_paper: dict[str, list[tuple[dict[str, Any], dict[str, Any]]]] = {}
     for cid, cert in sorted(certs.items()):
         if cert.get("kind") == "row_continuity":

@@ -9,6 +9,7 @@ import sympy
 from .exact import Algebraic, CertificateError, q
 from .expr import Node, ParseError, parse, to_arb
 from .transcription import Claim, SchemeEntry, TranscriptionError, expression
+from .values import structured
 
 VERDICTS = ("confirmed", "erratum", "refuted", "supported", "open")
 
@@ -17,7 +18,7 @@ VERDICTS = ("confirmed", "erratum", "refuted", "supported", "open")
 class Outcome:
     verdict: str
     published: str
-    derived: str | None
+    derived: Any  # text, or an exact value in the structured form of values.py
     published_tex: str | None
     derived_tex: str | None
     note: str
@@ -68,7 +69,7 @@ def decide(claim: Claim, equal: bool, published: Any, derived: Any, note_equal: 
            note_differs: str) -> Outcome:
     """``confirmed`` or ``erratum`` (with the corrected value) for a comparison of values."""
     note = note_equal if equal else note_differs
-    return Outcome("confirmed" if equal else "erratum", show(published), show(derived),
+    return Outcome("confirmed" if equal else "erratum", show(published), structured(derived),
                    tex(published), tex(derived), note)
 
 
@@ -77,7 +78,7 @@ def decide_text(claim: Claim, equal: bool, published: object, derived: object, n
     """Like :func:`decide` for values given as text (printed equations), never sympified."""
     text = lambda v: v if isinstance(v, str) else "[" + ", ".join(text(x) for x in v) + "]" if isinstance(v, (list, tuple)) else show(v)  # noqa: E731
     note = note_equal if equal else note_differs
-    return Outcome("confirmed" if equal else "erratum", text(published), text(derived), None, None, note)
+    return Outcome("confirmed" if equal else "erratum", text(published), structured(derived), None, None, note)
 
 
 def published_expr(claim: Claim, scheme: SchemeEntry, key: str, extra: set[str] = frozenset()) -> sympy.Expr:

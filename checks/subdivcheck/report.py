@@ -30,7 +30,7 @@ from .report_tables import VERDICTS, counts
 FORMAT = "subdivcheck-verdicts/1"
 PAPER_KEYS = ("id", "title_en", "title_zh", "authors", "venue")
 CLAIM_KEYS = ("id", "paper", "location", "statement", "kind", "verdict")
-OPTIONAL_CLAIM_KEYS = ("printed", "published", "derived", "published_tex", "derived_tex",
+OPTIONAL_CLAIM_KEYS = ("printed", "published", "published_tex", "derived_tex",
                        "certificate", "note", "transcriber_note", "origin", "source", "severity")
 ROOT = Path(__file__).resolve().parents[2]
 PAPER = ROOT / "paper"
@@ -75,6 +75,8 @@ def load(path: Path) -> dict[str, Any]:
         for key in OPTIONAL_CLAIM_KEYS:
             need(isinstance(c.get(key), (str, type(None))), f"claims[{i}].{key}",
                  "not a string or null")
+        need(structured(c.get("derived")), f"claims[{i}].derived",
+             "not text, null or a structured value (checks/FORMAT.md, \"Structured values\")")
         need(c["paper"] in papers, f"claims[{i}].paper", f"unknown paper {c['paper']!r}")
         need(c["verdict"] in VERDICTS, f"claims[{i}].verdict",
              f"{c['verdict']!r} is not one of {', '.join(VERDICTS)}")
@@ -91,6 +93,34 @@ def load(path: Path) -> dict[str, Any]:
     need(isinstance(env, dict) and all(isinstance(v, str) for v in env.values()), "environment",
          "not an object of name -> version strings")
     return data
+
+
+STRUCTURED_KEYS = {"rational": str, "set": list, "polynomial": dict, "matrix": list,
+                   "equation": list, "expr": str}
+
+
+def structured(v: Any) -> bool:
+    """Whether ``v`` is text, null or a value in the structured form of ``subdivcheck.values``
+    (checked in depth enough that typesetting it cannot fail on its shape)."""
+    if v is None or isinstance(v, (str, bool, int)):
+        return True
+    if isinstance(v, list):
+        return all(structured(x) for x in v)
+    if not isinstance(v, dict) or not v or not set(v) <= {*STRUCTURED_KEYS, "tex"}:
+        return False
+    key = next(k for k in STRUCTURED_KEYS if k in v) if set(v) & set(STRUCTURED_KEYS) else None
+    if key is None or not isinstance(v[key], STRUCTURED_KEYS[key]):
+        return False
+    if key == "set":
+        return all(isinstance(i, dict) and isinstance(i.get("lo"), dict)
+                   and isinstance(i.get("hi"), dict) for i in v[key])
+    if key == "polynomial":
+        return isinstance(v[key].get("var"), str) and isinstance(v[key].get("coeffs"), list)
+    if key == "matrix":
+        return all(isinstance(row, list) and all(structured(e) for e in row) for row in v[key])
+    if key == "equation":
+        return len(v[key]) == 2 and all(structured(e) for e in v[key])
+    return key != "expr" or isinstance(v.get("tex"), str)
 
 
 def certificates(data: dict[str, Any], proofs: Path) -> tuple[dict[str, dict], list[str]]:

@@ -142,6 +142,10 @@ def note_file(root: Path, paper: str, key: str) -> str | None:
     return path.read_text(encoding="utf-8").strip() if path.is_file() else None
 
 
+# kinds confirmed when the derived value is equivalent to the published one, not equal to it
+EQUIVALENT = ("proof", "base_symbol")
+
+
 def claim_rows(claims: list[dict[str, Any]], certs: dict[str, dict], notes: dict[str, str],
                figure_refs: dict[str, list[str]], in_paper: str) -> str:
     """The table of claims: id and location, published, derived, verdict, certificate; then a
@@ -158,7 +162,10 @@ def claim_rows(claims: list[dict[str, Any]], certs: dict[str, dict], notes: dict
     for c in claims:
         cert = certs.get(c["id"])
         published, derived = shown(c, "published", cert), shown(c, "derived", cert)
-        if derived == published and c["derived"] is not None:
+        equal = "".join(derived.split()) == "".join(published.split()) or (
+            c["verdict"] == "confirmed" and not isinstance(c["derived"], str)  # values.py: equal
+            and c["kind"] not in EQUIVALENT)
+        if equal and c["derived"] is not None:
             derived = r"\emph{as published}"
         detail = [T.text(c["statement"])]
         if c["printed"]:

@@ -467,6 +467,22 @@ def poly_tex(coeffs: list[Fraction], var: str = "x") -> str:
         " " + t for t in terms[1:])
 
 
+def polynomial_tex(coeffs: list[Fraction], var: str) -> str:
+    """A polynomial with rational coefficients (ascending) as math, highest power first."""
+    terms = []
+    for power in range(len(coeffs) - 1, -1, -1):
+        c = coeffs[power]
+        if c == 0:
+            continue
+        mono = "" if power == 0 else var if power == 1 else f"{var}^{{{power}}}"
+        mag = frac(abs(c)) if abs(c) != 1 or not power else ""
+        terms.append(("-" if c < 0 else "+", mag + (" " if mag and mono else "") + mono))
+    if not terms:
+        return "0"
+    return ("-" if terms[0][0] == "-" else "") + terms[0][1] + "".join(
+        f" {sign} {body}" for sign, body in terms[1:])
+
+
 def _gcd(a: int, b: int) -> int:
     while b:
         a, b = b, a % b

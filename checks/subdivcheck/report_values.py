@@ -1,10 +1,12 @@
 """How a claim's published and derived values are shown: as mathematics, labelled by kind.
 
-The checker gives each value as a canonical string and, mostly, as LaTeX (lists joined by
-``,\\allowbreak``). Here a list is read back into its items and labelled by what the kind's list
-means (``[k, a^-k, d_k]`` becomes ``k = 3, a^{-k} = 1/8, d_3(z) = ...``); a set of a
-``criterion`` claim is typeset from its certificate (exact endpoints as fractions, radicals or
-"the root of p in [lo, hi]"); a published set without LaTeX is typeset from the transcription
+The checker gives a derived value in the structured form of ``subdivcheck.values`` (lists,
+rationals, sets with exact ends, polynomials as coefficient lists, matrices, equations,
+expressions with their LaTeX; checks/FORMAT.md, "Structured values") or as its own words; it is
+typeset here from that structure, never by parsing text. A published value is the transcription's
+text with the checker's LaTeX of it (lists joined by ``,\\allowbreak``, read back into their
+items). A list is labelled by what the kind's list means (``[k, a^-k, d_k]`` becomes ``k = 3,
+a^{-k} = 1/8, d_3(z) = ...``); a published set without LaTeX is typeset from the transcription
 grammar. Whatever does not have the expected shape is shown as the checker wrote it.
 """
 from __future__ import annotations
@@ -12,6 +14,8 @@ from __future__ import annotations
 import re
 
 from typing import Any, Callable
+
+from fractions import Fraction
 
 from . import report_certs as C
 from . import report_exact as E
@@ -40,15 +44,64 @@ def split_list(tex: str) -> list[str] | None:
     return [s.strip() for s in items] if depth == 0 else None
 
 
+Items = list  # a list whose leaves are math strings (no $), nested as the value's lists
+
+
+def structured_tex(value: Any, var: str = "x") -> str:
+    """A structured value (``subdivcheck.values``) as math (no $); ``var`` names the parameter
+    of a set's ends."""
+    if isinstance(value, bool):
+        return r"\text{%s}" % ("true" if value else "false")
+    if isinstance(value, int):
+        return str(value)
+    if isinstance(value, str):  # the checker's words: text that may break across lines
+        return r"\)" + T.text(value) + r"\("
+    if isinstance(value, list):
+        return "[" + r",\ ".join(structured_tex(v, var) for v in value) + "]"
+    if "rational" in value:
+        return T.frac(Fraction(value["rational"]))
+    if "set" in value:
+        return E.union_tex([E.Span(E.truth_end(i["lo"], var), E.truth_end(i["hi"], var))
+                            for i in value["set"]])
+    if "polynomial" in value:
+        p = value["polynomial"]
+        return T.polynomial_tex([Fraction(c) for c in p["coeffs"]],
+                                T.name_tex(p["var"]) or T.text(p["var"]))
+    if "matrix" in value:
+        return (r"\begin{pmatrix}" + r" \\ ".join(" & ".join(structured_tex(e, var) for e in row)
+                                                  for row in value["matrix"]) + r"\end{pmatrix}")
+    if "equation" in value:
+        lhs, rhs = value["equation"]
+        return f"{structured_tex(lhs, var)} = {structured_tex(rhs, var)}"
+    return str(value["tex"])
+
+
+def leaves(value: Any, var: str = "x") -> Items | str:
+    """A structured value as nested lists of math strings (its lists kept as lists)."""
+    return [leaves(v, var) for v in value] if isinstance(value, list) else structured_tex(value, var)
+
+
+def tex_items(tex: str) -> Items | None:
+    """The checker's LaTeX of a published list read back into nested items (``[a,\\allowbreak
+    [b, c]]``), or None if ``tex`` is not a list."""
+    items = split_list(tex)
+    if items is None:
+        return None
+    return [tex_items(it) or it if it.startswith("[") else it for it in items]
+
+
+def flat(item: Items | str) -> str:
+    return item if isinstance(item, str) else "[" + r",\ ".join(flat(i) for i in item) + "]"
+
+
 def braces(items: list[str]) -> str:
     return r"\{" + ", ".join(items) + r"\}"
 
 
-def eigenvalue_lists(items: list[str], cert: dict | None) -> str | None:
-    lists = [split_list(it) for it in items]
-    if any(lst is None for lst in lists):
+def eigenvalue_lists(items: Items, cert: dict | None) -> str | None:
+    if not all(isinstance(lst, list) for lst in items):
         return None
-    return r";\quad ".join(braces(lst) for lst in lists)
+    return r";\quad ".join(braces([flat(x) for x in lst]) for lst in items)
 
 
 def factorization(items: list[str], cert: dict | None) -> str | None:
@@ -66,42 +119,67 @@ def special_level(items: list[str], cert: dict | None) -> str | None:
     return rf"\text{{level }} {items[1]} \text{{ at }} {name} = {items[0]}"
 
 
-def scaled_sequence(items: list[str], cert: dict | None) -> str | None:
+def scaled_sequence(items: Items, cert: dict | None) -> str | None:
     """``[p, [s_0, ...]]`` (a construction's sequence with its prefactor) as ``p {s_0, ...}``."""
-    inner = split_list(items[1]) if len(items) == 2 else None
-    if inner is None:
+    if len(items) != 2 or not isinstance(items[1], list) or not isinstance(items[0], str):
         return None
-    return ("" if items[0].strip() == "1" else items[0] + r"\,") + braces(inner)
+    return ("" if items[0].strip() == "1" else items[0] + r"\,") + braces(
+        [flat(x) for x in items[1]])
 
 
-def windows(items: list[str], cert: dict | None) -> str | None:
+TRUTH = {r"\text{true}": True, r"\text{false}": False}
+
+
+def truth_item(item: Items | str) -> bool | None:
+    return TRUTH.get(item.lower()) if isinstance(item, str) else None
+
+
+def windows(items: Items, cert: dict | None) -> str | None:
     """``[[N, N-1], True]`` (the orders of the windows at the mark points, whether they are
     invariant neighbourhoods) in words."""
-    orders = split_list(items[0]) if len(items) == 2 else None
-    if orders is None or items[1] not in (r"\text{True}", r"\text{False}"):
+    if len(items) != 2 or not isinstance(items[0], list) or truth_item(items[1]) is None:
         return None
+    orders = [flat(x) for x in items[0]]
     return (r"\text{order%s } %s:\ \text{%sinvariant}" % ("s" if len(orders) > 1 else "",
-            ", ".join(orders), "" if items[1] == r"\text{True}" else "not "))
+            ", ".join(orders), "" if truth_item(items[1]) else "not "))
 
 
-def difference_spectrum(items: list[str], cert: dict | None) -> str | None:
+def difference_spectrum(items: Items, cert: dict | None) -> str | None:
     """``[N - k - 1, (N - k - 2,) True]`` (the orders of the local matrices of d_k, whether the
     spectrum of the scheme's local matrix is {1, ..., a^-k} and a^-k times theirs) in words."""
-    if len(items) < 2 or items[-1] not in (r"\text{True}", r"\text{False}"):
+    if len(items) < 2 or truth_item(items[-1]) is None:
         return None
     return (r"\text{order%s } %s;\ \text{spectra related: %s}" % (
-        "s" if len(items) > 2 else "", ", ".join(items[:-1]),
-        "yes" if items[-1] == r"\text{True}" else "no"))
+        "s" if len(items) > 2 else "", ", ".join(flat(x) for x in items[:-1]),
+        "yes" if truth_item(items[-1]) else "no"))
 
 
-LABELS: dict[str, Callable[[list[str], dict | None], str | None]] = {
+def endpoint(items: Items, cert: dict | None) -> str | None:
+    """``[p, n]`` (a polynomial whose root is a criterion's endpoint, its number of positive
+    real roots) in words."""
+    if len(items) != 2 or not all(isinstance(x, str) for x in items):
+        return None
+    return rf"{items[0]} = 0:\ \text{{{items[1]} positive real root{'s' * (items[1] != '1')}}}"
+
+
+def system(items: Items, cert: dict | None) -> str | None:
+    """A list of equations or values (a system of Sun and Qi's proofs, a base symbol's
+    conditions) without brackets, one item after another."""
+    return r",\quad ".join(flat(x) for x in items)
+
+
+LABELS: dict[str, Callable[[Items, dict | None], str | None]] = {
     "construction": scaled_sequence,
-    "mask": lambda items, cert: braces(items),
+    "criterion_endpoint": endpoint,
+    "proof": system,
+    "base_symbol": system,
+    "pseudo_spline": system,
+    "mask": lambda items, cert: braces([flat(x) for x in items]),
     "width": lambda items, cert: rf"w = {items[0]},\ a = {items[1]}" if len(items) == 2
     else None,
     "local_order": lambda items, cert: f"N = {items[0]}" if len(items) == 1
     else rf"N = {items[0]},\ N - 1 = {items[1]}" if len(items) == 2 else None,
-    "local_matrix": lambda items, cert: r"\quad ".join(items),
+    "local_matrix": lambda items, cert: r"\quad ".join(flat(x) for x in items),
     "eigenvalues": eigenvalue_lists,
     "special_eigenvalues": eigenvalue_lists,
     "factorization": factorization,
@@ -133,6 +211,19 @@ def matrix_anchor(claim_id: str, mark: str) -> str:
     return "matrix." + claim_id.encode().hex() + "." + mark.encode().hex()
 
 
+def labelled(items: Items, kind: str, cert: dict | None) -> str:
+    """A list labelled by what the kind's list means (LABELS), else as a list."""
+    label = LABELS.get(kind)
+    if label is not None:
+        try:
+            typeset = label(items, cert)
+        except (IndexError, KeyError):
+            typeset = None
+        if typeset is not None:
+            return typeset
+    return flat(items)
+
+
 def shown(claim: dict[str, Any], which: str, cert: dict | None) -> str:
     """The published or derived value of a claim as text-mode LaTeX."""
     tex, plain, kind = claim.get(f"{which}_tex"), claim.get(which), claim["kind"]
@@ -151,11 +242,6 @@ def shown(claim: dict[str, Any], which: str, cert: dict | None) -> str:
                          rf"{len(m['matrix']['entries'])}$\times${len(m['matrix']['entries'])} "
                          rf"matrix at the {T.text(str(m['mark']))}}}"
                          for m in cert["matrices"]) + r" (Appendix~\ref{sec:matrices})"
-    if kind == "criterion" and which == "derived" and cert and cert.get("kind") == "criterion":
-        try:
-            return T.math(C.set_tex(C.criterion_set(cert)))
-        except (KeyError, TypeError, ValueError, IndexError):
-            pass
     if which == "derived" and kind == "continuity" and claim.get("truth"):  # undecided named
         return E.sets_text(E.exact_sets(claim, cert))
     if which == "derived" and not tex and cert and cert.get("kind") == "continuity":
@@ -169,24 +255,23 @@ def shown(claim: dict[str, Any], which: str, cert: dict | None) -> str:
         typeset = row_slices_tex(cert)
         if typeset:
             return typeset
+    if which == "derived" and plain is not None and not isinstance(plain, str):
+        var = str((cert or {}).get("parameter") or "x")  # a structured value (values.py)
+        items = leaves(plain, var)
+        return T.math(labelled(items, kind, cert) if isinstance(items, list) else items)
     sets = kind in ("criterion", "continuity", "row_continuity")
     if sets and plain and (which == "published" or not tex):
         typeset = T.grammar_tex(plain)
         if typeset is not None:
             return T.math(typeset)
     if tex:
-        items = split_list(tex)
-        label = LABELS.get(kind)
-        if items is not None and label is not None:
-            try:
-                typeset = label(items, cert)
-            except (IndexError, KeyError):
-                typeset = None
-            if typeset is not None:
-                return T.math(typeset)
-        return T.math(tex)
+        items = tex_items(tex)
+        return T.math(tex if items is None else labelled(items, kind, cert))
     if plain:
         typeset = T.grammar_tex(plain, sets)
+        if typeset is not None and kind in LABELS and typeset.startswith("[") \
+                and typeset.endswith("]"):
+            typeset = typeset[1:-1].replace(r",\ ", r",\quad ")  # a system, as derived ones
         return T.math(typeset) if typeset is not None else T.text(plain)
     return "---"
 

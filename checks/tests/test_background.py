@@ -98,4 +98,4 @@ def test_general_statements_are_supported(workspace):
     v = workspace.verdicts()
     assert v[riesenfeld]["verdict"] == "supported" and v[riesenfeld]["origin"] == "cited"
     assert "[1/8, 1/2, 3/4, 1/2, 1/8]" in v[riesenfeld]["derived"]
-    assert v[pseudo]["verdict"] == "supported" and v[pseudo]["derived"] == "5"
+    assert v[pseudo]["verdict"] == "supported" and v[pseudo]["derived"] == 5

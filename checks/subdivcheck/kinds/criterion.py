@@ -16,6 +16,7 @@ from .. import exact
 from ..exact import Algebraic, roots_inside
 from ..local import at, verify_charpoly
 from ..outcome import Outcome, decide, equals_algebraic, parse_constant, published_rational, prose, require, show, tex
+from ..values import structured
 from ..transcription import Claim, SchemeEntry, TranscriptionError
 from .factorization import analyse
 from .structure import local_matrices, rebuild
@@ -209,7 +210,7 @@ def compare(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome:
                      f"Step 4 at level {level}: {how}; endpoints compared exactly.",
                      f"Step 4 at level {level} holds exactly on {prose(derived_set)}, not on the printed set "
                      f"({how}).")
-    return Outcome(outcome.verdict, str(claim.published["set"]), show(derived_set),
+    return Outcome(outcome.verdict, str(claim.published["set"]), structured(derived_set, scheme.parameter),
                    _set_tex(published), tex(derived_set), outcome.note)
 
 
