@@ -102,7 +102,9 @@ def compare_endpoint(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Ou
 
 # ------------------------------------------------------------------ Section 4: highest level reached
 
-def compare_max_level(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome:
+def verify_max_level(scheme: SchemeEntry, certificate: dict) -> dict:
+    """Re-verify a ``max_level`` certificate; its facts: ``top`` (the highest level at which Step 4
+    holds somewhere), ``where`` it holds, Huang's generic ``k`` and the ``special`` values."""
     a = scheme.arity
     generic, special = analyse(scheme)
     require(certificate["k_generic"] == generic.k, "k_generic differs")
@@ -133,12 +135,22 @@ def compare_max_level(claim: Claim, scheme: SchemeEntry, certificate: dict) -> O
         require(top <= generic.k or (witness in special and special[witness].k >= top),
                 "a level above k can only hold at a special value")
         require(criterion.decide_flint(charpolys, a, top), f"Step 4 does not hold at the witness {witness}")
-    published = sympy.Integer(int(claim.published["level"]))
     where = f"{scheme.parameter} = {certificate['witness']}" if top >= 0 else "nowhere"
-    return decide(claim, published == top, published, sympy.Integer(top),
-                  f"Step 4 holds at level {top} at {where} (decided exactly), and at no parameter value at "
-                  f"a higher level: " + (f"the sets of levels {top + 1}..{generic.k} are empty, and " if top < generic.k
-                                         else "") +
-                  f"above k = {generic.k} only the special values {sorted(special)} could qualify; they are "
-                  f"decided level by level.",
-                  f"The highest level at which Step 4 holds for some parameter is {top} ({where}).")
+    return {"top": top, "where": where, "k": generic.k, "special": sorted(special)}
+
+
+def max_level_note(facts: dict, equal: bool) -> str:
+    """What a verified ``max_level`` certificate shows, for a published level equal to its top or not."""
+    top, where, k = facts["top"], facts["where"], facts["k"]
+    if not equal:
+        return f"The highest level at which Step 4 holds for some parameter is {top} ({where})."
+    return (f"Step 4 holds at level {top} at {where} (decided exactly), and at no parameter value at a higher "
+            f"level: " + (f"the sets of levels {top + 1}..{k} are empty, and " if top < k else "") +
+            f"above k = {k} only the special values {facts['special']} could qualify; they are decided level by level.")
+
+
+def compare_max_level(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome:
+    facts = verify_max_level(scheme, certificate)
+    published, top = sympy.Integer(int(claim.published["level"])), facts["top"]
+    return decide(claim, published == top, published, sympy.Integer(top), max_level_note(facts, True),
+                  max_level_note(facts, False))

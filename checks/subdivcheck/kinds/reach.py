@@ -2,14 +2,12 @@
 in a certain range"), by the exact criterion, re-verified from the mask.
 
 Two certified facts bound it: Huang's criterion is necessary (docs/DESIGN.md), so where it fails at level
-``L + 1`` for every parameter value (``method.compare_max_level``: the sets of the levels above ``L``
+``L + 1`` for every parameter value (``method.verify_max_level``: the sets of the levels above ``L``
 are empty and the special values are decided) no value gives ``C^{L+1}``; and a polytope piece of the
 level-``L`` continuity certificate (``smoothness.verify``) shows ``C^L`` attained. The published level
 is ``confirmed`` when it is that ``L``, ``refuted`` when it is certified to differ.
 """
 from __future__ import annotations
-
-from dataclasses import replace
 
 from ..outcome import Outcome, require
 from ..transcription import Claim, SchemeEntry
@@ -17,8 +15,8 @@ from . import method, smoothness
 
 
 def compare(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome:
-    criterion = method.compare_max_level(replace(claim, note=""), scheme, certificate["criterion"])
-    top = int(certificate["criterion"]["level"])
+    reached = method.verify_max_level(scheme, certificate["criterion"])
+    top = reached["top"]
     published = int(claim.published["level"])
     parts = []
     if top >= 0:
@@ -29,7 +27,7 @@ def compare(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome:
     attained = bool(parts)
     where = " U ".join(f"[{a}, {b}]" for a, b in parts)
     bound = (f"No {scheme.parameter} gives C^{top + 1}: Huang's criterion is necessary and fails at level {top + 1} "
-             f"everywhere ({criterion.note.rstrip('.')})")
+             f"everywhere ({method.max_level_note(reached, published == top).rstrip('.')})")
     if attained:
         derived = f"C^{top} for some {scheme.parameter}, C^{top + 1} for none"
         reach = f"C^{top} is certified (JSR < 1) on {where}."
