@@ -32,9 +32,11 @@ GBSN_BLOCKS = {*range(0x00, 0x05), *range(0x20, 0x27), *range(0x30, 0x33), *rang
 # In plain text: a Greek name or a letter as a word, with an optional one-token super- or
 # subscript (theta, C^0, T_e, sigma_a), else any one character.
 # A Greek name with trailing digits is indexed (alpha2 -> alpha_2).
+CAPITAL_GREEK = "Gamma Delta Theta Lambda Xi Pi Sigma Phi Psi Omega".split()
+NAMES = GREEK + CAPITAL_GREEK  # spelled-out Greek letters of the prose, set as symbols
 TEXT_TOKEN = re.compile(r"\b(%s|[A-Za-z])(?:([\^_])(-?[0-9]+|-?[A-Za-z])|(?<=[a-z]{2})([0-9]+)"
                         r"|(?<=\b[A-Z])([0-9]))?\b|(.)"
-                        % "|".join(GREEK), re.S)
+                        % "|".join(NAMES), re.S)
 
 
 # A script group: ``x^{j/2}``, ``z^(a-1)``, ``m_(ai+l)``, ``P_{3i+1}`` (short, no nested
@@ -49,6 +51,7 @@ SCRIPT_GROUP = re.compile(r"(\b(?:%s)|(?<![A-Za-z])[A-Za-z]|[0-9)])((?:%s){1,2})
 SPELLING = {"Hoelder": "H\u00f6lder"}
 # Names of the checker's prose that stand for formulas: Huang's local matrices.
 MATH_WORDS = {"Dbarbar_k": r"\overline{\bar D}_k", "Dbar_k": r"\bar D_k", "Mbar": r"\bar M",
+              "QQ": r"\mathbb{Q}",
               "chi_Dbar": r"\chi_{\bar D}", "chi_Mbar": r"\chi_{\bar M}"}
 SUM = re.compile(r"\b(sum|prod)_(?:\{([a-z0-9=+\-<\u2264]{1,12})\}|\(([a-z0-9=+\-<\u2264]{1,12})\)|([a-z]))"
                  r"(?:\^(?:\{([a-z0-9+\-]{1,8})\}|([a-z0-9]+)))?")
@@ -107,7 +110,7 @@ def text(s: str) -> str:
     for ascii_form, spelled in SPELLING.items():
         s = s.replace(ascii_form, spelled)
     s = re.sub(r"(?<![A-Za-z])oo(?![A-Za-z])", "\u221e", s)  # sympy's infinity
-    s = s.replace("<=", "\u2264").replace(">=", "\u2265")
+    s = s.replace("<=", "\u2264").replace(">=", "\u2265").replace(" -> ", " \u2192 ")
     s = re.sub(r"(?<=[0-9)])\*(?=[A-Za-z(])", " ", s)  # 32*theta^3: implicit product
     s = re.sub(r"\b(\d+) ([a-z]+)\(s\)", lambda m: m[1] + " " + m[2] + ("" if m[1] == "1" else "s"),
                s)  # "1 instance(s)" -> "1 instance"
@@ -153,9 +156,9 @@ def _text(s: str) -> str:
             if base not in GREEK:
                 return base + index
             op, script = "_", index
-        if base not in GREEK and not op:
+        if base not in NAMES and not op:
             return base
-        name = "\\" + base if base in GREEK else base
+        name = "\\" + base if base in NAMES else base
         return rf"\({name}{op}{{{script}}}\)" if op else rf"\({name}\)"
     return TEXT_TOKEN.sub(token, s)
 

@@ -8,10 +8,13 @@ as sympy trees (exact for all ``m, l``) and evaluated at the samples ``1 <= m <=
 """
 from __future__ import annotations
 
+from dataclasses import replace
+
 import sympy
 
 from ..expr import ParseError, parse, to_sympy
 from ..outcome import Outcome, decide_text, require, show
+from ..values import structured
 from ..transcription import Claim, SchemeEntry, TranscriptionError, expression
 from .symbol import analyse_row, laurent_low, sparse
 
@@ -20,6 +23,7 @@ C, S, M, L, J = (sympy.Symbol(n) for n in ("C", "S", "m", "l", "j"))
 REFERENCE_RHS = C**M * sympy.Sum(sympy.binomial(M + L, J) * S**J * C**(L - J), (J, 0, L))
 REFERENCE_LHS = {1: "abs2", 2: "plain"}
 LHS_TEXT = {"abs2": "|a(xi)|^2", "square": "a(xi)^2", "plain": "a(xi)"}
+LHS_TEX = {"abs2": r"|a(\xi)|^2", "square": r"a(\xi)^2", "plain": r"a(\xi)"}
 SAMPLES = [(m, l) for m in range(1, 6) for l in range(m)]
 COS2 = (2 + Z + 1 / Z) / 4
 SIN2 = (2 - Z - 1 / Z) / 4
@@ -92,10 +96,14 @@ def compare(claim: Claim, scheme: SchemeEntry | None, certificate: dict) -> Outc
         if lhs != REFERENCE_LHS[kind]:
             reason.append(f"the left-hand side is {LHS_TEXT[lhs]} where Dong and Shen's type {kind} has "
                           f"{LHS_TEXT[REFERENCE_LHS[kind]]}" + ("; " + _no_square_root() if lhs == "square" else ""))
-        return decide_text(claim, equal, f"{LHS_TEXT[lhs]} = {show(rhs)}", f"{LHS_TEXT[REFERENCE_LHS[kind]]} = {show(reference)}",
-                      f"Equal to Dong and Shen's type-{kind} definition (as formulas; also at {len(SAMPLES)} samples (m, l)). "
-                      "Masks of Dong and Shen have value 1 at z = 1; the subdivision symbol is twice the mask.",
-                      "; ".join(reason) + ".")
+        outcome = decide_text(claim, equal, f"{LHS_TEXT[lhs]} = {show(rhs)}", "",
+                              f"Equal to Dong and Shen's type-{kind} definition (as formulas; also at {len(SAMPLES)} "
+                              "samples (m, l)). Masks of Dong and Shen have value 1 at z = 1; the subdivision symbol is "
+                              "twice the mask.", "; ".join(reason) + ".")
+        ref = REFERENCE_LHS[kind]  # the equation derived, its left-hand side given as text and LaTeX
+        derived = {"equation": [{"expr": LHS_TEXT[ref], "tex": LHS_TEX[ref]}, structured(reference)]}
+        return replace(outcome, derived=derived, published_tex=f"{LHS_TEX[lhs]} = {sympy.latex(rhs)}",
+                       derived_tex=f"{LHS_TEX[ref]} = {sympy.latex(reference)}")
     if mode == "identification":
         require(scheme is not None and scheme.family is not None, "identification needs the family in j")
         l = int(certificate["l"])

@@ -8,6 +8,7 @@ linear solve for the perturbation parameters, the multiplicity of ``1 + z`` (gen
 """
 from __future__ import annotations
 
+from dataclasses import replace
 from functools import lru_cache
 
 import sympy
@@ -15,6 +16,7 @@ import sympy
 from .. import exact
 from ..expr import ParseError, parse, to_sympy
 from ..outcome import Outcome, decide_text, require, show
+from ..values import structured
 from ..transcription import Claim, SchemeEntry, TranscriptionError, expression
 
 Z = sympy.Symbol("z")
@@ -346,9 +348,11 @@ def compare_base(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcom
     pub_gen = expression(claim.published["generation"], set(scheme.parameters), f"{claim.id}: published.generation")
     equal = same(pub_gen, generation) and not failed
     shown = ", ".join(f"a^({k})(1) = {show(v)}" for k, v in enumerate(d))
-    return decide_text(claim, equal, [pub_gen] + list(claim.published["conditions"]), [generation, shown],
-                  f"Generation degree {show(generation)}; {shown}: every printed condition holds identically.",
-                  f"Generation degree {show(generation)}; {shown}. " + ("Failing: " + "; ".join(failed) if failed else ""))
+    outcome = decide_text(claim, equal, [pub_gen] + list(claim.published["conditions"]), [],
+                          f"Generation degree {show(generation)}; {shown}: every printed condition holds identically.",
+                          f"Generation degree {show(generation)}; {shown}. " + ("Failing: " + "; ".join(failed) if failed else ""))
+    at_one = [{"equation": [{"expr": f"a^({k})(1)", "tex": f"a^{{({k})}}(1)"}, structured(v)]} for k, v in enumerate(d)]
+    return replace(outcome, derived=[structured(generation), *at_one])
 
 
 def _equation(text: str, symbols: set[str], where: str) -> tuple[sympy.Expr, sympy.Expr]:
