@@ -834,8 +834,10 @@ def rows_figure(paper: str, items: list[tuple[dict[str, Any], dict[str, Any]]]) 
                       axis.replace("overviewaxis,", r"overviewaxis, width=0.5\textwidth, "
                                    r"anchor=north west, at={(0,0)},", 1), r"\end{scope}"]
         top += max(h for _, h in pair) + 1.2
+    legend = (r"\textcolor{lvl1}{\rule[0.3ex]{1.2em}{3pt}} certified $C^k$ \quad "
+              r"\textcolor{black!55}{\rule[0.3ex]{1.2em}{3pt}} certified not $C^k$")
     parts += [rf"\node[legend below, anchor=north] at (current bounding box.south) "
-              rf"{{{OVERVIEW_LEGEND}}};", r"\end{tikzpicture}"]
+              rf"{{{legend}}};", r"\end{tikzpicture}"]
     caption = ("The rows of Sun and Qi's tables with one free parameter, which the paper calls "
                "arbitrary: for each level $k$ (one band), where the row's scheme is certified "
                "$C^k$ (JSR below 1, the upper lane of a band) and where it is certified not to "

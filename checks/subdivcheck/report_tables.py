@@ -234,7 +234,8 @@ def paper_tex(paper: dict[str, Any], claims: list[dict[str, Any]], certs: dict[s
     empty = []
     for s in sections:
         prose = note_file(root, pid, f"section-{s.number}")
-        if not s.claims and not prose:
+        parent = s.number and any(t.claims and t.number.startswith(s.number + ".") for t in sections)
+        if not s.claims and not prose and not parent:
             empty.append(s)
             continue
         heading = (f"\\S{s.number}\\quad " if s.number else "") + s.title
