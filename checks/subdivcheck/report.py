@@ -266,13 +266,18 @@ def write_figures(figures: list[F.Figure], folder: Path) -> None:
 
 def figure_notes_tex(figures: list[F.Figure], messages: list[str]) -> str:
     """What the figures are drawn from, and what could not be drawn (said in the report)."""
-    kinds = {"summary": "summaries", "overview": "family overviews", "eig": "eigenvalue moduli",
-             "jsr": "JSR bounds", "limit": "basic limit functions",
-             "fail": "derivatives inside and outside a true range", "rows": "row ranges"}
-    made = [kinds[f.label.split(":")[1]] for f in figures]
-    said = ", ".join(f"{made.count(k)} of {k}" for k in kinds.values() if k in made) or "none"
+    kinds = {"summary": ("summary", "summaries"), "overview": ("family overview", "family overviews"),
+             "eig": ("figure of eigenvalue moduli", "figures of eigenvalue moduli"),
+             "jsr": ("figure of JSR bounds", "figures of JSR bounds"),
+             "limit": ("figure of basic limit functions", "figures of basic limit functions"),
+             "fail": ("derivative inside and outside a true range",
+                      "derivatives inside and outside a true range"),
+             "rows": ("figure of row ranges", "figures of row ranges")}
+    made = [kinds[f.label.split(":")[1]][1] for f in figures]
+    said = ", ".join(f"{made.count(k[1])} {k[made.count(k[1]) != 1]}" for k in kinds.values()
+                     if k[1] in made) or "none"
     out = [rf"Figures drawn from the certificates: {said}."]
-    if "JSR bounds" not in made:
+    if kinds["jsr"][1] not in made:
         out.append(r"No certificate of kind \texttt{continuity} (certified bounds of the joint "
                    r"spectral radius) is named by the verdicts yet, so there is no figure of JSR "
                    r"bounds.")

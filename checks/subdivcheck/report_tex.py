@@ -111,7 +111,7 @@ def text(s: str) -> str:
         s = s.replace(ascii_form, spelled)
     s = re.sub(r"(?<![A-Za-z])oo(?![A-Za-z])", "\u221e", s)  # sympy's infinity
     s = s.replace("<=", "\u2264").replace(">=", "\u2265").replace(" -> ", " \u2192 ")
-    s = re.sub(r"(?<=[0-9)])\*(?=[A-Za-z(])", " ", s)  # 32*theta^3: implicit product
+    s = re.sub(r"(?<=[\w)])\*(?=[A-Za-z(])", " ", s)  # 32*theta^3, j*z: implicit product
     s = re.sub(r"\b(\d+) ([a-z]+)\(s\)", lambda m: m[1] + " " + m[2] + ("" if m[1] == "1" else "s"),
                s)  # "1 instance(s)" -> "1 instance"
     s = re.sub(r"([)\]]) U ([(\[])", "\\1 \u222a \\2", s)  # a union of intervals

@@ -111,7 +111,8 @@ def test_unreadable_cell_is_open_with_the_derived_value(workspace):
     assert workspace.check(claim) == 0
     entry = workspace.verdicts()[claim]
     assert entry["verdict"] == "open" and entry["published"] == "unreadable in the source text"
-    assert "alpha1" in entry["derived"] and "alpha2" in entry["derived"]
+    solved = [eq["equation"][0]["polynomial"]["var"] for eq in entry["derived"]]  # values.py equations
+    assert solved == ["alpha1", "alpha2"] and "alpha1 = " in entry["note"]
 
 
 def test_interpolation_of_a_table_row(workspace):

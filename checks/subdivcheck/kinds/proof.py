@@ -22,6 +22,8 @@ VARIABLES = ["alpha1", "alpha2", "alpha3", "M2", "M4", "T2", "T4", "A5", "A4", "
 G = {n: sympy.Symbol(n) for n in VARIABLES}
 SYMBOLS = set(VARIABLES) | {"R2", "R4", "alphai"}
 
+CASE_TEXT = {"ge3": ">= 3"}  # the cases of Theorems 1 and 2 as the notes say them
+
 
 def case_map(case: str) -> dict[sympy.Symbol, sympy.Expr]:
     a1, a2, a3 = G["alpha1"], G["alpha2"], G["alpha3"]
@@ -177,7 +179,7 @@ def compare(claim: Claim, scheme: SchemeEntry | None, certificate: dict) -> Outc
         missing = [show(e) for e in equations if not in_radical(printed, e)]
         extra = [show(p) for p in printed if not in_radical(equations, p)]
         return decide_text(claim, same_variety, claim.published["equations"], derived,
-                      f"Equivalent to S(1) = 2, S^(n)(1) = 0 (n = 1..{degree}) for case i = {case}: {how}. "
+                      f"Equivalent to S(1) = 2, S^(n)(1) = 0 (n = 1..{degree}) for case i {CASE_TEXT.get(case, f'= {case}')}: {how}. "
                       f"Conditions on a alone: {prose([sympy.Eq(c, 0) for c in conditions])}.",
                       "Not equivalent to the system: " + (f"not implied by the printed conditions: {missing}; " if missing else "")
                       + (f"printed but not implied by the system: {extra}" if extra else ""))

@@ -15,7 +15,7 @@ import sympy
 
 from .. import exact
 from ..expr import ParseError, parse, to_sympy
-from ..outcome import Outcome, decide_text, require, show
+from ..outcome import Outcome, decide_text, prose, require, show
 from ..values import structured
 from ..transcription import Claim, SchemeEntry, TranscriptionError, expression
 
@@ -249,9 +249,9 @@ def compare_row(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome
     require(row["solvable"], "the row's system has no solution")
     if part in ("form", "alphas") and published.get("unreadable"):
         derived = row["b"] if part == "form" else [sympy.Eq(u, v) for u, v in sorted(row["alphas"].items(), key=str)]
-        return Outcome("open", "unreadable in the source text", show(derived), None, None,
+        return Outcome("open", "unreadable in the source text", structured(derived), None, None,
                        "The cell cannot be read in the source text; derived value (from S(1) = 2, S^(k)(1) = 0, "
-                       f"k = 1..{row['target']}): {show(derived)}.")
+                       f"k = 1..{row['target']}): {prose(derived)}.")
     if part == "form":
         symbols = {"z", *(f"alpha{k}" for k in range(1, row["order"] + 1))}
         value = expression(published["b"], symbols, f"{claim.id}: published.b")
