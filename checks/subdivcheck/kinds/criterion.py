@@ -244,6 +244,6 @@ def compare_special(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Out
     published = [value, sympy.Integer(claim.published["level"])]
     derived = [value, sympy.Integer(highest.get(value, -2))]
     return decide(claim, value in highest and published == derived, published, derived,
-                  "Step 4 decided exactly at the special value, level by level ([value, highest level]).",
+                  "Step 4 decided exactly at the special value, level by level (the value and the highest level).",
                   f"Step 4 at {scheme.parameter} = {value} holds up to level {highest.get(value)}."
                   if value in highest else f"{value} is not a special value.")

@@ -110,6 +110,6 @@ def compare(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome:
     equal = all(sympy.expand(p - d) == 0 for p, d in zip(published, derived))
     where = f" at {scheme.parameter} = {at}" if at is not None else " for general " + scheme.parameter
     return decide(claim, equal, published, derived,
-                  f"[k, a^-k, d_k]{where}: multiplied back exactly; sigma_a does not divide d_k further"
+                  f"k, a^-k and d_k{where}: multiplied back exactly; sigma_a does not divide d_k further"
                   f"{' (masks from index 0, as in the paper)' if scheme.convention == 'index0' else ''}.",
-                  f"[k, a^-k, d_k]{where} differ from the exact extraction.")
+                  f"k, a^-k and d_k{where} differ from the exact extraction.")

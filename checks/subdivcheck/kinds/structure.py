@@ -57,8 +57,8 @@ def width_claim(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome
     require(certificate.get("width") == width(scheme), "width differs from the mask")
     published = [int(claim.published["width"]), int(claim.published.get("arity", scheme.arity))]
     derived = [width(scheme), scheme.arity]
-    return decide(claim, published == derived, published, derived, "[width, arity].",
-                  "[width, arity] differ.")
+    return decide(claim, published == derived, published, derived, "Width and arity of the mask.",
+                  "Width or arity differ.")
 
 
 def local_order(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome:
