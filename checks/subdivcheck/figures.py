@@ -374,7 +374,7 @@ def jsr_figure(paper: str, scheme: str, items: list[Bounds], name: str,
                               for b in group for lo, hi in b.refuted]):
             body.append(bar("refuted", lo, hi, 0.875, xmin, xmax))
         for row, (b, bounds_) in enumerate(published):
-            rel = 0.80 - 0.075 * row
+            rel = 0.80 - 0.1 * row
             for p0, p1 in bounds_:
                 cut = clipped(xmin if p0 is None else p0, xmax if p1 is None else p1, xmin, xmax)
                 if cut is None:
