@@ -168,3 +168,16 @@ def test_a_label_of_stars_is_not_a_power() -> None:
 
 def test_a_sum_in_prose_is_a_summation_sign() -> None:
     assert T.text("as sum_{k=2}^i k, (sum_j a)") == r"as \(\sum_{k=2}^{i}\) k, (\(\sum_{j}\) a)"
+
+
+def test_the_checkers_prose_sets_its_formulas_in_math() -> None:
+    """Scripts in brackets and braces, orders and derivatives, indexed capitals, functions and
+    sums of the checker's notes come out as mathematics, never as raw ASCII."""
+    assert T.text("a m_i^(k) = m_(i-a+1)^(k+1)") == r"a \(m_{i}^{(k)}\) = \(m_{i-a+1}^{(k+1)}\)"
+    assert T.text("a^(5)(1) and z^(a-1)") == r"\(a^{(5)}\)(1) and \(z^{a-1}\)"
+    assert T.text("-6 A0 M2") == r"-6 \(A_{0}\) \(M_{2}\)"
+    assert T.text("N = ceil(w/(a-1))") == r"N = \(\lceil w/(a-1)\rceil\)"
+    assert T.text("(-3 + sqrt(21))/128") == r"(-3 + \(\sqrt{21}\))/128"
+    assert T.text("prod_(i<=k) x") == r"\(\prod_{i\le k}\) x"
+    assert T.text("Hoelder exponent -log_2 JSR") == r"Hölder exponent -\(\log_{2}\) JSR"
+    assert T.text("see sec2.2.dyn_c1") == r"see sec2.2.dyn\_c1"  # identifiers stay text
