@@ -224,19 +224,23 @@ def labelled(items: Items, kind: str, cert: dict | None) -> str:
     return flat(items)
 
 
+def romani_words(factor: str, in_error: Any) -> str:
+    """Remark 1's pair (the factor Romani's d_k lacks, whether that is an error) in words."""
+    return (rf"Romani's $d_k$ lacks ${factor}$ in each factor; "
+            + ("in error" if in_error is True else "not in error on the invariant window of his $d_k$"))
+
+
 def shown(claim: dict[str, Any], which: str, cert: dict | None) -> str:
     """The published or derived value of a claim as text-mode LaTeX."""
     tex, plain, kind = claim.get(f"{which}_tex"), claim.get(which), claim["kind"]
+    if kind == "romani" and isinstance(plain, list) and len(plain) == 2:
+        return romani_words(structured_tex(plain[0]), plain[1])  # (missing factor, in error)
     romani = re.fullmatch(r"\[(.+), (True|False)\]", plain or "") if kind == "romani" else None
-    if romani:  # the checker's pair (missing factor, in error) of Remark 1, in words
+    if romani:  # the transcription's pair, as the checker normalised it
         factor = T.grammar_tex(romani.group(1), sets=False) or T.text(romani.group(1))
-        return (rf"Romani's $d_k$ lacks ${factor}$ in each factor; "
-                + ("in error" if romani.group(2) == "True" else
-                   "not in error on the invariant window of his $d_k$"))
-    degrees = re.fullmatch(r"test (\d+), refinement (\d+)", plain or "") if kind == "lemma" else None
-    if degrees:  # the checker's pair of reproduction degrees (the lemma's test, refinement)
-        return (f"degree {degrees.group(1)} by the lemma's test, {degrees.group(2)} by direct "
-                "refinement")
+        return romani_words(factor, romani.group(2) == "True")
+    if kind == "lemma" and isinstance(plain, list) and len(plain) == 2:  # (the lemma's test, refinement)
+        return f"degree {plain[0]} by the lemma's test, {plain[1]} by direct refinement"
     if kind == "local_matrix" and cert and cert.get("matrices"):  # in the appendix, linked
         return ", ".join(rf"\hyperlink{{{matrix_anchor(claim['id'], m['mark'])}}}{{the "
                          rf"{len(m['matrix']['entries'])}$\times${len(m['matrix']['entries'])} "

@@ -125,7 +125,7 @@ def test_notes_print_sets_and_equations_readably() -> None:
 
 
 def test_lemma_degrees_in_words() -> None:
-    claim = {"id": "p:lemma1", "kind": "lemma", "derived": "test 3, refinement 1", "derived_tex": None}
+    claim = {"id": "p:lemma1", "kind": "lemma", "derived": [3, 1], "derived_tex": None}
     assert V.shown(claim, "derived", None) == "degree 3 by the lemma's test, 1 by direct refinement"
 
 
@@ -143,7 +143,8 @@ def test_checker_prose_in_words_and_formulas() -> None:
 
 
 def test_remark1_not_in_error_names_the_window() -> None:
-    claim = {"id": "p:remark1", "kind": "romani", "derived": "[z**2, False]", "derived_tex": None}
+    claim = {"id": "p:remark1", "kind": "romani", "derived_tex": None,
+             "derived": [{"polynomial": {"var": "z", "coeffs": ["0", "0", "1"]}}, False]}
     assert V.shown(claim, "derived", None).endswith("not in error on the invariant window of his $d_k$")
 
 

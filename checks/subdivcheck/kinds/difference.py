@@ -17,6 +17,7 @@ from .. import exact
 from ..exact import CertificateError
 from ..local import huang_orders, window
 from ..outcome import Outcome, decide, require, show
+from ..values import structured
 from ..transcription import Claim, SchemeEntry, TranscriptionError, expression
 from .formula import formula
 from .factorization import analyse, sigma
@@ -330,9 +331,9 @@ def compare_romani(claim: Claim, schemes: dict[str, SchemeEntry], certificate: d
              "k + 1, the local matrices D_k are equal entry for entry, so are their spectra, and the transition "
              "matrices T_0..T_(a-1) are equal with index ranges translated by k + 1. Only Huang's alignment "
              "(Romani's d_k on Huang's window) can fail to be invariant.")
-    published_value, derived_value = show([printed, published_error]), show([printed, consequential])
+    published_value, derived_value = show([printed, published_error]), structured([printed, consequential])
     if not all_ratios:
-        return Outcome("erratum", published_value, show([sorted(factors, key=str), consequential]), None, None,
+        return Outcome("erratum", published_value, structured([sorted(factors, key=str), consequential]), None, None,
                        "Romani's and Huang's d_k do not differ by the printed factor. " + facts)
     if consequential == published_error:
         return decide(claim, True, [printed, published_error], [printed, consequential], facts, facts)

@@ -379,7 +379,7 @@ def compare_lemma(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outco
     if lemma == "def1":
         one = a.subs(Z, 1)
         equal = one == scheme.arity and bool(claim.published["holds"])
-        return decide_text(claim, equal, "a(z) = sum a_n z^n", show(a),
+        return decide_text(claim, equal, "a(z) = sum a_n z^n", a,
                       f"The rules give the mask m_(r - 2l) = c_(r,l) and the symbol {show(a)}, a(1) = {one}.",
                       f"a(1) = {one} differs from the arity.")
     d = [sympy.expand(sympy.diff(a, Z, k).subs(Z, 1)) for k in range(16)]
@@ -417,5 +417,5 @@ def compare_lemma(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outco
     # the cited lemma (a general statement) is supported by its instances; an example is one instance
     verdict = ("supported" if claim.origin == "cited" else "confirmed") if agree and claim.published["holds"] \
         else "refuted" if not agree else "open"
-    return Outcome(verdict, "holds", f"test {criterion}, refinement {refined}", None, None, note,
+    return Outcome(verdict, "holds", structured([criterion, refined]), None, None, note,
                    {"counterexample": f"the example {scheme.key}"} if verdict == "refuted" else {})
