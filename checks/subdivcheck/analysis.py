@@ -21,7 +21,7 @@ from typing import Any
 import sympy
 
 from . import exact
-from .difference import divide, require
+from .difference import divide, mask_polys, require
 from .exact import Algebraic, CertificateError
 from .kinds import criterion, point_smoothness, smoothness
 from .kinds.smoothness import Number, stable_shifts
@@ -69,7 +69,8 @@ def verify(certificate: dict) -> dict[str, Any]:
     parametric = certificate["parameter"] is not None
     require(sympy.expand(m.subs(Z, 1) - a) == 0, f"the mask does not sum to the arity {a}")
     n = int(certificate["sum_rules"])
-    require(n >= 0 and divide(m, a, scheme.parameter, n)[1] and not divide(m, a, scheme.parameter, n + 1)[1],
+    mask = mask_polys(scheme)
+    require(n >= 0 and divide(mask, a, n)[1] and not divide(mask, a, n + 1)[1],
             f"sigma_{a}^{n} is not the exact power of sigma_a dividing the symbol")
     facts: dict[str, Any] = {"arity": a, "parameter": certificate["parameter"], "sum_rules": n,
                              "generation_degree": n - 1, "mask": {k: v.as_expr() for k, v in scheme.mask.items()}}

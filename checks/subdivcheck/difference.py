@@ -15,7 +15,8 @@
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+import json
+from dataclasses import dataclass, field
 from math import comb
 
 import flint
@@ -23,11 +24,8 @@ import sympy
 
 from . import exact
 from .exact import CertificateError, fq
-from .kinds.factorization import sigma
 from .polytope import verify_polytope_norm
-from .kinds.structure import symbol
 
-Z = sympy.Symbol("z")
 
 
 @dataclass(frozen=True)
@@ -36,6 +34,16 @@ class Difference:
     q: dict[int, flint.fmpq_poly]  # n -> q_n(t), non-zero
     index: tuple[int, int]
     matrices: tuple[tuple[tuple[flint.fmpq_poly, ...], ...], ...]  # [e][i][j]
+    #: ``T_e(t) = sum_k t^k powers[e][k]``: the matrices of the coefficients (``A_e + t B_e`` when affine)
+    powers: tuple[tuple[flint.fmpq_mat, ...], ...] = field(init=False, repr=False, compare=False)
+    #: ``T_e(value)`` by ``(e, value)``, each evaluated once
+    _values: dict = field(init=False, repr=False, compare=False, default_factory=dict)
+
+    def __post_init__(self) -> None:
+        n, top = self.size, max(self.degree, 0)
+        powers = tuple(tuple(flint.fmpq_mat(n, n, [_coefficient(p, k) for row in m for p in row])
+                             for k in range(top + 1)) for m in self.matrices)
+        object.__setattr__(self, "powers", powers)
 
     @property
     def size(self) -> int:
@@ -45,9 +53,25 @@ class Difference:
     def degree(self) -> int:
         return max(p.degree() for p in self.q.values())
 
+    @property
+    def key(self) -> tuple:
+        """The content (arity and ``q``) as a hashable value: equal keys, equal transition matrices."""
+        return self.arity, tuple((n, str(c)) for n, c in sorted(self.q.items()))
+
     def at(self, e: int, value: flint.fmpq) -> flint.fmpq_mat:
-        n = self.size
-        return flint.fmpq_mat(n, n, [p(value) for row in self.matrices[e] for p in row])
+        """``T_e(value)`` (Horner on the coefficient matrices; cached)."""
+        key = (e, value)
+        if key not in self._values:
+            result = self.powers[e][-1]
+            for matrix in reversed(self.powers[e][:-1]):
+                result = result * value + matrix
+            self._values[key] = result
+        return self._values[key]
+
+
+def _coefficient(p: flint.fmpq_poly, k: int) -> flint.fmpq:
+    c = p.coeffs()
+    return c[k] if k < len(c) else flint.fmpq(0)
 
 
 def index_range(low: int, high: int, arity: int) -> tuple[int, int]:
@@ -59,32 +83,53 @@ def t_poly(p: sympy.Poly) -> flint.fmpq_poly:
     return exact.flint_poly(p) if not p.is_zero else flint.fmpq_poly([])
 
 
-def divide(expr: sympy.Expr, arity: int, parameter: str, times: int) -> tuple[dict[int, sympy.Poly], bool]:
-    """``expr / sigma_a^times`` as ``{n: coefficient}``, and whether the division is exact."""
-    t = sympy.Symbol(parameter)
-    terms = sympy.Add.make_args(sympy.expand(expr))
-    low = min(int(term.as_coeff_exponent(Z)[1]) for term in terms)
-    domain = sympy.QQ[t]
-    p = sympy.Poly(sympy.expand(expr * Z**(-low)), Z, domain=domain)
-    quotient, remainder = p.div(sympy.Poly(sigma(arity) ** times, Z, domain=domain))
-    coefficients = {}
-    for (power,), c in quotient.terms():
-        coefficients[low + power] = sympy.Poly(domain.to_sympy(c), t, domain=sympy.QQ)
-    return coefficients, remainder.is_zero
+def mask_polys(scheme) -> dict[int, flint.fmpq_poly]:
+    """The mask ``{n: m_n(t)}`` of a one-parameter scheme, coefficients in python-flint."""
+    t = sympy.Symbol(scheme.parameter)
+    return {n: t_poly(sympy.Poly(c.as_expr(), t, domain=sympy.QQ)) for n, c in scheme.mask.items()}
+
+
+def divide(coefficients: dict[int, flint.fmpq_poly], arity: int,
+           times: int) -> tuple[dict[int, flint.fmpq_poly], bool]:
+    """``m(z) / sigma_a(z)^times`` for ``m = sum_n coefficients[n] z^n`` (coefficients in QQ[t]) as
+    ``{n: coefficient}`` (the non-zero ones), and whether the division is exact (long division by the
+    monic ``sigma_a = 1 + z + ... + z^(a-1)``, from the top)."""
+    zero = flint.fmpq_poly([])
+    low = min(coefficients)
+    dense = [coefficients.get(n, zero) for n in range(low, max(coefficients) + 1)]
+    exact_division = True
+    for _ in range(times):
+        top = len(dense) - arity  # the degree of the quotient
+        if top < 0:
+            exact_division, dense = all(c == 0 for c in dense), []
+            break
+        rest, quotient = list(dense), [zero] * (top + 1)
+        for i in range(top, -1, -1):
+            quotient[i] = c = rest[i + arity - 1]
+            if c != 0:
+                for j in range(i, i + arity):
+                    rest[j] = rest[j] - c
+        dense = quotient
+        if any(c != 0 for c in rest[:arity - 1]):
+            exact_division = False
+            break
+    return {low + i: c for i, c in enumerate(dense) if c != 0}, exact_division
 
 
 def difference(scheme, level: int, value: sympy.Rational | None = None, scale: bool = True) -> Difference | None:
     """The level-``k`` difference scheme of the scheme (at ``value`` if given), or ``None`` where
     ``sigma_a^{k+1}`` does not divide the symbol."""
-    m = symbol(scheme)
+    m = mask_polys(scheme)
     if value is not None:
-        m = sympy.expand(m.subs(sympy.Symbol(scheme.parameter), value))
+        at = fq(value)
+        m = {n: flint.fmpq_poly([c(at)]) for n, c in m.items()}
+        m = {n: c for n, c in m.items() if c != 0}
     a = scheme.arity
-    coefficients, exact_division = divide(m, a, scheme.parameter, level + 1)
+    coefficients, exact_division = divide(m, a, level + 1)
     if not exact_division:
         return None
-    factor = sympy.Integer(a) ** level if scale else sympy.Integer(1)
-    q = {n: t_poly(c * factor) for n, c in coefficients.items() if not c.is_zero}
+    factor = flint.fmpq(a) ** level if scale else flint.fmpq(1)
+    q = {n: c * factor for n, c in coefficients.items()}
     p, r = index_range(min(q), max(q), a)
     zero = flint.fmpq_poly([])
     matrices = tuple(tuple(tuple(q.get(a * i - j + e, zero) for j in range(p, r + 1)) for i in range(p, r + 1))
@@ -99,35 +144,35 @@ def scaled(d: Difference, factor: flint.fmpq) -> Difference:
 
 
 def bernstein(d: Difference, e: int, lo: flint.fmpq, hi: flint.fmpq) -> list[flint.fmpq_mat]:
-    """The Bernstein coefficient matrices of ``T_e(t)`` on ``[lo, hi]`` (degree ``d.degree``; one
-    matrix, ``T_e(lo)``, for a point)."""
+    """The Bernstein coefficient matrices of ``T_e(t)`` on ``[lo, hi]`` (degree ``d.degree``): for ``T_e``
+    affine, the matrices at the two ends; one matrix, ``T_e(lo)``, for a point or a constant family.
+    In general ``T_e(lo + (hi - lo) s) = sum_j s^j P_j`` with ``P_j = sum_{i >= j} C(i, j) lo^(i-j)
+    (hi - lo)^j C_i`` (``C_i`` the coefficient matrices), and ``B_k = sum_{j <= k} C(k, j) / C(D, j) P_j``."""
     degree = d.degree if lo != hi else 0
-    if degree == 0:
-        return [d.at(e, lo)]
-    n = d.size
-    line = flint.fmpq_poly([lo, hi - lo])
-    powers = [[p(line) for p in row] for row in d.matrices[e]]
+    if degree <= 1:
+        return [d.at(e, lo)] + [d.at(e, hi)] * (degree == 1)
+    c, width = d.powers[e], hi - lo
+    shifted = [sum((c[i] * (flint.fmpq(comb(i, j)) * lo ** (i - j) * width ** j) for i in range(j + 1, degree + 1)),
+                   c[j] * width ** j) for j in range(degree + 1)]
+    return [sum((shifted[j] * flint.fmpq(comb(k, j), comb(degree, j)) for j in range(1, k + 1)), shifted[0])
+            for k in range(degree + 1)]
 
-    def coefficient(p: flint.fmpq_poly, j: int) -> flint.fmpq:
-        c = p.coeffs()
-        return c[j] if j < len(c) else flint.fmpq(0)
 
-    result = []
-    for k in range(degree + 1):
-        entries = [sum((flint.fmpq(comb(k, j), comb(degree, j)) * coefficient(p, j) for j in range(k + 1)),
-                       flint.fmpq(0)) for row in powers for p in row]
-        result.append(flint.fmpq_mat(n, n, entries))
-    return result
+_VERIFIED: dict[tuple, tuple[flint.fmpq, flint.fmpq, flint.fmpq]] = {}
 
 
 def verify_piece(d: Difference, piece: dict) -> tuple[flint.fmpq, flint.fmpq, flint.fmpq]:
     """Re-verify one polytope piece (``polytope.verify_polytope_norm`` on the Bernstein coefficients of
-    every ``T_e`` on the interval); returns ``(lo, hi, gamma)`` with ``JSR <= gamma < 1`` on it."""
-    lo, hi = (fq(exact.q(x)) for x in piece["interval"])
-    require(lo <= hi, f"piece [{lo}, {hi}] is empty")
-    matrices = [bernstein(d, e, lo, hi) for e in range(d.arity)]
-    gamma = verify_polytope_norm(matrices, piece["vertices"], piece["bases"], piece["gamma"], f"on [{lo}, {hi}]")
-    return lo, hi, gamma
+    every ``T_e`` on the interval); returns ``(lo, hi, gamma)`` with ``JSR <= gamma < 1`` on it. A piece
+    met again with the same transition matrices (a certificate that embeds another's) is not redone."""
+    key = (d.key, json.dumps(piece, sort_keys=True))
+    if key not in _VERIFIED:
+        lo, hi = (fq(exact.q(x)) for x in piece["interval"])
+        require(lo <= hi, f"piece [{lo}, {hi}] is empty")
+        matrices = [bernstein(d, e, lo, hi) for e in range(d.arity)]
+        gamma = verify_polytope_norm(matrices, piece["vertices"], piece["bases"], piece["gamma"], f"on [{lo}, {hi}]")
+        _VERIFIED[key] = lo, hi, gamma
+    return _VERIFIED[key]
 
 
 def word_product(d: Difference, word: list[int], value: flint.fmpq) -> flint.fmpq_mat:

@@ -186,7 +186,7 @@ def less(a: Algebraic, b: Algebraic) -> bool:
     return a.hi < b.lo
 
 
-def crossing_candidates(entries: list[dict], crossings: list[sympy.Poly]) -> list[Algebraic]:
+def crossing_candidates(entries: list[dict], crossings: list[sympy.Poly | flint.fmpq_poly]) -> list[Algebraic]:
     """The certificate's ``candidates``, verified to be all the real roots of the crossing polynomials
     (sorted, each a root of their square-free product, as many as that product has real roots)."""
     candidates = [algebraic(c) for c in entries]
@@ -194,7 +194,7 @@ def crossing_candidates(entries: list[dict], crossings: list[sympy.Poly]) -> lis
         raise CertificateError("candidates are not sorted with disjoint intervals")
     product = flint.fmpq_poly([1])
     for p in crossings:
-        product *= flint_poly(p)
+        product *= p if isinstance(p, flint.fmpq_poly) else flint_poly(p)
     radical_f = product / product.gcd(product.derivative()) if product.degree() > 0 else product
     if not all(radical_f % c.poly == 0 for c in candidates):
         raise CertificateError("a candidate is not a crossing")

@@ -8,6 +8,10 @@ the largest such sum. Where the matrices of a family ``T_e(t)`` are convex combi
 ones for every ``t`` of a set (a segment and its ends for ``T_e`` affine in ``t``, or its Bernstein
 coefficients; a box and its corners for ``T_e`` affine in each parameter), ``T_e(t) P subset gamma P``
 there, so the polytope norm of every product of length ``L`` is ``<= gamma^L`` and ``JSR <= gamma``.
+
+Each basis ``V_S`` is factored once: one exact solve ``V_S X = [M v_i ...]`` for all the images (of
+every matrix and vertex) that the certificate expresses on ``S``; with ``X = A / s`` (``A`` integer,
+``s > 0``) the test ``sum |c| < 1`` is the integer comparison ``sum_r |A_ri| < s``.
 """
 from __future__ import annotations
 
@@ -44,24 +48,36 @@ def verify_polytope_norm(matrices: Sequence[Sequence[flint.fmpq_mat]], vertices:
     v = flint.fmpq_mat(n, m, [points[j][i] for i in range(n) for j in range(m)])
     _require(v.rank() == n, "the vertices do not span R^n")
     _require(len(bases) == len(matrices), "one list of bases per transition matrix")
-    inverses: dict[tuple[int, ...], flint.fmpq_mat] = {}
-    largest = flint.fmpq(0)
+    # every image M v_i, in the order of the checks, with the basis it is to be expressed on
+    order: list[tuple[int, int, tuple[int, ...]]] = []
+    images: dict[tuple[int, ...], list[list[flint.fmpq]]] = {}
     for e, (instances, per_e) in enumerate(zip(matrices, bases)):
         _require(len(per_e) == len(instances), "one list of bases per Bernstein coefficient")
         for matrix, text in zip(instances, per_e):
             groups = str(text).split(",")
             _require(len(groups) == m, "one basis per vertex")
-            images = matrix * v
+            columns = (matrix * v).transpose().tolist()
             for i, group in enumerate(groups):
                 basis = tuple(_ints(group, "basis"))
                 _require(len(basis) == n and all(0 <= j < m for j in basis), f"basis {basis} is malformed")
-                if basis not in inverses:
-                    sub = flint.fmpq_mat(n, n, [points[j][r] for r in range(n) for j in basis])
-                    _require(sub.rank() == n, f"basis {basis} is singular")
-                    inverses[basis] = sub.inv()
-                c = inverses[basis] * flint.fmpq_mat(n, 1, [images[r, i] for r in range(n)])
-                total = sum((abs(c[r, 0]) for r in range(n)), flint.fmpq(0))
-                _require(total < 1, f"{where}: T_{e} maps vertex {i} to norm {total} >= 1")
-                largest = max(largest, total)
+                order.append((e, i, basis))
+                images.setdefault(basis, []).append(columns[i])
+    norms: dict[tuple[int, ...], list[tuple[int, int]]] = {}
+    for basis, columns in images.items():
+        sub = flint.fmpq_mat(n, n, [points[j][r] for r in range(n) for j in basis])
+        try:
+            solution = sub.solve(flint.fmpq_mat(n, len(columns), [c[r] for r in range(n) for c in columns]))
+        except ZeroDivisionError:
+            raise CertificateError(f"basis {basis} is singular") from None
+        numerator, denominator = solution.numer_denom()
+        rows, scale = numerator.tolist(), int(denominator)
+        norms[basis] = [(sum(abs(int(row[k])) for row in rows), scale) for k in range(len(columns))][::-1]
+    best = (0, 1)  # the largest sum |c|, as numerator and denominator
+    for e, i, basis in order:
+        total, scale = norms[basis].pop()
+        _require(total < scale, f"{where}: T_{e} maps vertex {i} to norm {flint.fmpq(total, scale)} >= 1")
+        if total * best[1] > best[0] * scale:
+            best = (total, scale)
+    largest = flint.fmpq(*best)
     _require(fq(q(gamma)) == largest, f"gamma {where} is {largest}, not {gamma}")
     return largest

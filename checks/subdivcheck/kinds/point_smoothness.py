@@ -18,7 +18,7 @@ from ..difference import difference, not_stable, require, verify_piece, word_pro
 from ..exact import fq
 from ..outcome import Outcome, show
 from ..transcription import Claim, SchemeEntry
-from .smoothness import X, stable_shifts, verify_charpoly
+from .smoothness import bivariate, stable_shifts, verify_charpoly
 
 
 def verify_class(scheme: SchemeEntry, entry: dict) -> tuple[int, int | None, str]:
@@ -44,7 +44,7 @@ def verify_class(scheme: SchemeEntry, entry: dict) -> tuple[int, int | None, str
     if d is None:
         return proved, level, f"sigma_a^{level + 1} does not divide m(z) at {show(value)}"
     word = fails["word"]
-    chi = sympy.Poly(exact.poly(fails["charpoly"]).as_expr(), X, t, domain=sympy.QQ)
+    chi = bivariate(fails["charpoly"], t)
     verify_charpoly(d, word, chi, t)
     at = word_product(d, word, fq(value)).charpoly()
     require(not_stable(at), f"rho(T_w) >= 1 fails for the product {word} at {value}")

@@ -18,97 +18,127 @@ Verdict on a published set: ``refuted`` where it meets a refuted cell (with a ra
 from __future__ import annotations
 
 from fractions import Fraction
-from functools import lru_cache
 
 import flint
 import sympy
 
 from .. import exact
-from ..difference import Difference, difference, not_stable, outside_count, require, scaled, verify_piece, word_product
+from ..difference import (Difference, difference, divide, mask_polys, not_stable, outside_count, require, scaled,
+                          verify_piece, word_product)
 from ..exact import Algebraic, CertificateError, fq
-from ..expr import Node, to_sympy
+from ..expr import Node, ParseError, rational, to_sympy
 from ..outcome import Outcome, equals_algebraic, show
 from ..transcription import Claim, SchemeEntry
 from .criterion import parse_set, _set_tex
 from .factorization import analyse
-from .structure import symbol
 
-X, Z = sympy.Symbol("x"), sympy.Symbol("z")
-
-
-@lru_cache(maxsize=None)
-def _x_coefficients(chi: sympy.Poly, t: sympy.Symbol) -> tuple[flint.fmpq_poly, ...]:
-    """The coefficients of ``x^i`` of ``chi(x, t)`` as polynomials in ``t`` (python-flint)."""
-    by_power: dict[int, dict[int, sympy.Rational]] = {}
-    for (i, j), c in sympy.Poly(chi.as_expr(), X, t, domain=sympy.QQ).terms():
-        by_power.setdefault(int(i), {})[int(j)] = c
-    top = max(by_power, default=0)
-    return tuple(flint.fmpq_poly([fq(sympy.Rational(by_power.get(i, {}).get(j, 0)))
-                                  for j in range(max(by_power.get(i, {0: 0}), default=0) + 1)])
-                 for i in range(top + 1))
+Bivariate = tuple[flint.fmpq_poly, ...]  # chi(x, t) as its coefficients of x^0, x^1, ... in QQ[t]
 
 
-def _charpoly_at(chi: sympy.Poly, t: sympy.Symbol, value: int | sympy.Rational) -> flint.fmpq_poly:
-    """``chi(x, value)`` (exact, evaluated coefficient by coefficient in python-flint)."""
-    at = fq(sympy.Rational(value))
-    return flint.fmpq_poly([c(at) for c in _x_coefficients(chi, t)])
+def _fmpq(value: object) -> flint.fmpq:
+    try:
+        r = rational(value) if isinstance(value, str) else Fraction(value)
+    except (TypeError, ValueError, ParseError) as error:
+        raise CertificateError(f"malformed rational {value!r}: {error}") from None
+    return flint.fmpq(r.numerator, r.denominator)
 
 
-def verify_charpoly(d: Difference, word: list[int], chi: sympy.Poly, t: sympy.Symbol) -> None:
+def _univariate(coeffs: object, where: str) -> flint.fmpq_poly:
+    require(isinstance(coeffs, list), f"malformed polynomial {where}")
+    return flint.fmpq_poly([_fmpq(c) for c in coeffs])
+
+
+def bivariate(data: dict, t: sympy.Symbol) -> Bivariate:
+    """Decode ``{"vars": ["x", t], "coeffs": [[c_ij]]}`` (``c_ij`` the coefficient of ``x^i t^j``)."""
+    require(isinstance(data, dict) and data.get("vars") == ["x", t.name] and isinstance(data.get("coeffs"), list),
+            f"malformed polynomial in x, {t}: {data!r}")
+    result = [_univariate(row, f"in x, {t}") for row in data["coeffs"]]
+    while result and result[-1] == 0:
+        result.pop()
+    return tuple(result)
+
+
+def univariate(data: dict, t: sympy.Symbol) -> flint.fmpq_poly:
+    """Decode ``{"vars": [t], "coeffs": [...]}``."""
+    require(isinstance(data, dict) and data.get("vars") == [t.name], f"malformed polynomial in {t}: {data!r}")
+    return _univariate(data.get("coeffs"), f"in {t}")
+
+
+def _x_degree(chi: Bivariate) -> int:
+    return len(chi) - 1
+
+
+def _times(a: Bivariate, b: Bivariate) -> Bivariate:
+    """The product of two polynomials in ``x`` over QQ[t]."""
+    if not a or not b:
+        return ()
+    result = [flint.fmpq_poly([])] * (len(a) + len(b) - 1)
+    for i, f in enumerate(a):
+        for j, g in enumerate(b):
+            result[i + j] = result[i + j] + f * g
+    return tuple(result)
+
+
+def _charpoly_at(chi: Bivariate, value: object) -> flint.fmpq_poly:
+    """``chi(x, value)`` (exact, coefficient by coefficient)."""
+    at = value if isinstance(value, flint.fmpq) else fq(value)
+    return flint.fmpq_poly([c(at) for c in chi])
+
+
+def verify_charpoly(d: Difference, word: list[int], chi: Bivariate, t: sympy.Symbol) -> None:
     """``chi(x, t) = det(x I - T_w(t))``: both sides have ``t``-degree at most ``n |w| deg``, so equality
     at that many points plus one is an identity."""
-    require(chi.degree(X) == d.size, "characteristic polynomial of the wrong degree")
+    require(_x_degree(chi) == d.size, "characteristic polynomial of the wrong degree")
     bound = d.size * len(word) * max(d.degree, 0)
     for k in range(bound + 1):
-        require(_charpoly_at(chi, t, k) == word_product(d, word, flint.fmpq(k)).charpoly(),
+        require(_charpoly_at(chi, flint.fmpq(k)) == word_product(d, word, flint.fmpq(k)).charpoly(),
                 f"characteristic polynomial of T_{word} differs at {t} = {k}")
 
 
-def _resultant_check(f: sympy.Poly, circle: sympy.Poly, t: sympy.Symbol) -> None:
+def _resultant_check(f: Bivariate, circle: flint.fmpq_poly, t: sympy.Symbol) -> None:
     """``circle(t) = Res_x(f, x^n f(1/x))``, checked at ``2 n D + 1`` points where ``f(0; t) != 0``."""
-    n = f.degree(X)
-    degree = max((f.degree(t), 0))
-    needed, k = 2 * n * degree + 1, 0
-    circle_f = exact.flint_poly(circle) if not circle.is_zero else flint.fmpq_poly([])
+    n = _x_degree(f)
+    degree = max((c.degree() for c in f), default=0)
+    needed, k = 2 * n * max(degree, 0) + 1, 0
     while needed:
-        specialised = _charpoly_at(f, t, k)
+        specialised = _charpoly_at(f, flint.fmpq(k))
         constant = specialised.coeffs()[0] if specialised.coeffs() else flint.fmpq(0)
         if constant != 0:
             reverse = flint.fmpq_poly(list(reversed(specialised.coeffs())))
             value = specialised.resultant(reverse)
-            require(value == circle_f(flint.fmpq(k)), f"circle resultant differs at {t} = {k}")
+            require(value == circle(flint.fmpq(k)), f"circle resultant differs at {t} = {k}")
             needed -= 1
         k += 1
 
 
-def verify_refutation(d: Difference, entry: dict, t: sympy.Symbol) -> tuple[sympy.Poly, list[tuple]]:
+def verify_refutation(d: Difference, entry: dict, t: sympy.Symbol) -> tuple[Bivariate, list[tuple]]:
     """``det(x I - T_w)`` and the refuted open cells ``(lower, upper)`` (``Algebraic``, ``None`` for
     infinite) of one product."""
     word = entry["word"]
     require(isinstance(word, list) and word, "a refutation needs a non-empty word")
-    chi = sympy.Poly(exact.poly(entry["charpoly"]).as_expr(), X, t, domain=sympy.QQ)
+    chi = bivariate(entry["charpoly"], t)
     verify_charpoly(d, word, chi, t)
-    factors = [(sympy.Poly(exact.poly(f["factor"]).as_expr(), X, t, domain=sympy.QQ), int(f["multiplicity"]))
-               for f in entry["factors"]]
-    product = sympy.Poly(1, X, t, domain=sympy.QQ)
+    factors = [(bivariate(f["factor"], t), int(f["multiplicity"])) for f in entry["factors"]]
+    product: Bivariate = (flint.fmpq_poly([1]),)
     for f, e in factors:
-        require(f.degree(X) >= 1 and f.LC() == 1 and e >= 1, "factors must be monic in x")
-        product *= f**e
+        require(_x_degree(f) >= 1 and f[-1] == 1 and e >= 1, "factors must be monic in x")
+        for _ in range(e):
+            product = _times(product, f)
     require(product == chi, f"the factors of det(xI - T_{word}) do not multiply back")
     crossing_polys, everywhere = [], False
     require(len(entry["crossings"]) == len(factors), "one set of crossing polynomials per factor")
     for (f, _), c in zip(factors, entry["crossings"]):
-        plus, minus, circle = (sympy.Poly(exact.poly(c[k]).as_expr(), t, domain=sympy.QQ)
-                               for k in ("plus", "minus", "circle"))
-        require(plus == sympy.Poly(f.as_expr().subs(X, 1), t, domain=sympy.QQ), "f(1) differs")
-        require(minus == sympy.Poly(f.as_expr().subs(X, -1), t, domain=sympy.QQ), "f(-1) differs")
-        if f.as_expr().subs(X, 0) == 0 and f.degree(X) == 1:
-            require(circle == sympy.Poly(1, t, domain=sympy.QQ), "Res(x, 1) is 1")
+        plus, minus, circle = (univariate(c[k], t) for k in ("plus", "minus", "circle"))
+        require(plus == sum(f, flint.fmpq_poly([])), "f(1) differs")
+        require(minus == sum((g if i % 2 == 0 else -g for i, g in enumerate(f)), flint.fmpq_poly([])),
+                "f(-1) differs")
+        if f[0] == 0 and _x_degree(f) == 1:
+            require(circle == 1, "Res(x, 1) is 1")
         else:
             _resultant_check(f, circle, t)
         for p in (plus, minus, circle):
-            everywhere = everywhere or p.is_zero
-            if not p.is_zero and p.degree() > 0:
+            everywhere = everywhere or p == 0
+            if p.degree() > 0:
                 crossing_polys.append(p)
     require(entry["everywhere"] == everywhere, "the flag 'everywhere' is wrong")
     candidates = exact.crossing_candidates(entry["candidates"], crossing_polys)
@@ -118,10 +148,10 @@ def verify_refutation(d: Difference, entry: dict, t: sympy.Symbol) -> tuple[symp
     for index, cell in enumerate(cells):
         lower = candidates[index - 1] if index > 0 else None
         upper = candidates[index] if index < len(candidates) else None
-        sample = fq(exact.q(cell["sample"]))
+        sample = _fmpq(cell["sample"])
         require((lower is None or lower.hi < sample) and (upper is None or sample < upper.lo),
                 f"sample {sample} is not inside its cell")
-        at_sample = _charpoly_at(chi, t, exact.q(cell["sample"]))
+        at_sample = _charpoly_at(chi, sample)
         holds = everywhere or not_stable(at_sample)
         require(holds == cell["refuted"], f"decision at sample {sample} differs")
         if holds and not everywhere:
@@ -134,19 +164,15 @@ def verify_refutation(d: Difference, entry: dict, t: sympy.Symbol) -> tuple[symp
 
 def stable_shifts(scheme: SchemeEntry) -> str | None:
     """Why the basic limit function has stable shifts (interpolatory mask or B-spline symbol)."""
-    t = sympy.Symbol(scheme.parameter)
     a = scheme.arity
-    if all((n % a != 0) or (sympy.expand(c.as_expr() - (1 if n == 0 else 0)) == 0)
-           for n, c in scheme.mask.items()) and 0 in scheme.mask:
+    mask = mask_polys(scheme)
+    if 0 in mask and all(n % a != 0 or c == (1 if n == 0 else 0) for n, c in mask.items()):
         return "the mask is interpolatory, so phi(n) = delta_n and its shifts are independent"
-    m = symbol(scheme)
     for power in range(1, len(scheme.mask) + 1):
-        from ..difference import divide
-
-        quotient, exact_division = divide(m, a, scheme.parameter, power)
+        quotient, exact_division = divide(mask, a, power)
         if not exact_division:
             break
-        if len(quotient) == 1 and t not in sympy.Add(*[c.as_expr() for c in quotient.values()]).free_symbols:
+        if len(quotient) == 1 and all(c.degree() <= 0 for c in quotient.values()):
             return "the symbol is a B-spline symbol c z^s sigma_a^N (Curry-Schoenberg: stable shifts)"
     return None
 
@@ -260,10 +286,10 @@ def holder_bounds(scheme: SchemeEntry, entry: dict) -> tuple[flint.arb, flint.ar
     require(d is not None, f"sigma^{power} does not divide the symbol at {value}")
     t = sympy.Symbol(scheme.parameter)
     word = entry["word"]
-    chi = sympy.Poly(exact.poly(entry["charpoly"]).as_expr(), X, t, domain=sympy.QQ)
+    chi = bivariate(entry["charpoly"], t)
     verify_charpoly(d, word, chi, t)
     radius = fq(exact.q(entry["radius"]))
-    require(radius > 0 and not exact.roots_inside(_charpoly_at(chi, t, 0), radius),
+    require(radius > 0 and not exact.roots_inside(_charpoly_at(chi, 0), radius),
             f"rho(T_w) >= {radius} does not hold")
     scale = fq(exact.q(entry["scale"]))
     require(scale > 0, "the scale must be positive")
@@ -309,10 +335,11 @@ def verify(scheme: SchemeEntry, certificate: dict) -> dict:
                    "holder": [verify_holder(scheme, h) for h in certificate["holder"]]}
     if d is None:
         return facts
-    q, low = exact.laurent(certificate["difference"]["q"])
-    claimed = sympy.Poly(q.as_expr(), Z, t, domain=sympy.QQ)
-    own = sympy.Poly(sum(_sympy(p, t) * Z ** (n - low) for n, p in d.q.items()), Z, t, domain=sympy.QQ)
-    require(claimed == own and list(certificate["difference"]["index"]) == list(d.index),
+    q = certificate["difference"]["q"]
+    require(isinstance(q, dict) and q.get("vars") == ["z", t.name] and isinstance(q.get("low"), int)
+            and isinstance(q.get("coeffs"), list), f"malformed Laurent polynomial q_k: {q!r}")
+    claimed = {q["low"] + i: c for i, c in enumerate(_univariate(row, "q_k") for row in q["coeffs"]) if c != 0}
+    require(claimed == d.q and list(certificate["difference"]["index"]) == list(d.index),
             "the difference scheme q_k or its index range differs")
     for entry in certificate["refutations"]:
         chi, cells = verify_refutation(d, entry, t)
@@ -323,10 +350,6 @@ def verify(scheme: SchemeEntry, certificate: dict) -> dict:
     require(claimed_union == merged(facts["pieces"]),
             "the certified union differs from the union of the verified pieces (a piece is missing or altered)")
     return facts
-
-
-def _sympy(p: flint.fmpq_poly, t: sympy.Symbol) -> sympy.Expr:
-    return sum((exact.q(str(c)) * t**i for i, c in enumerate(p.coeffs())), sympy.Integer(0))
 
 
 def merged(pieces: list[tuple]) -> list[tuple[Fraction, Fraction]]:
@@ -347,13 +370,12 @@ def refutations_in(facts: dict, name: str, lo: Number | None, hi: Number | None)
         w = witness([lo], [hi])
         return [f"at {name} = {w} sigma_a^{k + 1} does not divide m(z), so q_{k} is no Laurent polynomial"]
     found = []
-    t = sympy.Symbol(name)
     for cell_lo, cell_hi, word, chi in facts["refuted"]:
         a, b = cell_end(cell_lo), cell_end(cell_hi)
         if not meets([lo, a], [hi, b]):
             continue
         w = witness([lo, a], [hi, b])
-        at = _charpoly_at(chi, t, sympy.Rational(w.numerator, w.denominator))
+        at = _charpoly_at(chi, w)
         require(not_stable(at), f"rho(T_w) >= 1 fails at the witness {w}")
         outside = outside_count(at)
         count = f"{outside} eigenvalue(s)" if outside is not None else "an eigenvalue"
