@@ -46,19 +46,21 @@ def derive(transcription: Path) -> None:
 
 
 def check() -> None:
-    print("checker, continuity certificates:")
-    total = 0.0
+    """Per claim the wall-clock and the CPU time (``time.process_time``: what the target counts, and
+    what other processes on the machine do not inflate as much)."""
+    print("checker, continuity certificates (wall, CPU):")
+    total = cpu = 0.0
     for paper in sorted((ROOT / "checks" / "papers").glob("*.toml")):
         transcription = load(paper)
         for claim in transcription.claims:
             if claim.kind not in KINDS:
                 continue
-            start = time.perf_counter()
+            start, start_cpu = time.perf_counter(), time.process_time()
             check_claim(claim, transcription.schemes.get(claim.scheme), ROOT / "proofs")
-            elapsed = time.perf_counter() - start
-            total += elapsed
-            print(f"  {claim.id:40s} {elapsed:6.2f} s")
-    print(f"  total {total:.1f} s (one process)")
+            elapsed, used = time.perf_counter() - start, time.process_time() - start_cpu
+            total, cpu = total + elapsed, cpu + used
+            print(f"  {claim.id:40s} {elapsed:6.2f} s {used:6.2f} s")
+    print(f"  total {total:.1f} s wall, {cpu:.1f} s CPU (one process; target: <= 5 s)")
 
 
 if __name__ == "__main__":

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from fractions import Fraction
+from math import gcd
 from typing import Any
 
 import flint
@@ -121,12 +122,16 @@ def schur_stable(coefficients: list[flint.fmpq]) -> bool:
         p.pop()
     if not p:
         raise CertificateError("Schur-Cohn test of the zero polynomial")
+    # integer coefficients, divided by their content after each step (a positive factor changes no test)
+    p = [int(c) for c in flint.fmpq_poly(p).numer().coeffs()]
     while len(p) > 1:
         c0, cn = p[0], p[-1]
         if abs(c0) >= abs(cn):
             return False
         n = len(p) - 1
         p = [cn * p[i] - c0 * p[n - i] for i in range(1, n + 1)]
+        content = gcd(*p)
+        p = [c // content for c in p] if content > 1 else p
     return True
 
 

@@ -9,9 +9,10 @@ ones for every ``t`` of a set (a segment and its ends for ``T_e`` affine in ``t`
 coefficients; a box and its corners for ``T_e`` affine in each parameter), ``T_e(t) P subset gamma P``
 there, so the polytope norm of every product of length ``L`` is ``<= gamma^L`` and ``JSR <= gamma``.
 
-Each basis ``V_S`` is factored once: one exact solve ``V_S X = [M v_i ...]`` for all the images (of
-every matrix and vertex) that the certificate expresses on ``S``; with ``X = A / s`` (``A`` integer,
-``s > 0``) the test ``sum |c| < 1`` is the integer comparison ``sum_r |A_ri| < s``.
+Each basis ``V_S`` is factored once: one exact integer solve ``V_S X = [N v_i ...]`` for all the images
+``M v_i = N v_i / D`` (``N`` integer, of every matrix and vertex) that the certificate expresses on
+``S``; with ``X = A / s`` (``A`` integer, ``s > 0``) the test ``sum |c| < 1`` is the integer comparison
+``sum_r |A_ri| < s D``.
 """
 from __future__ import annotations
 
@@ -45,39 +46,41 @@ def verify_polytope_norm(matrices: Sequence[Sequence[flint.fmpq_mat]], vertices:
     points = [_ints(v, "vertex") for v in vertices]
     _require(bool(points) and all(len(v) == n for v in points), f"vertices must have {n} coordinates")
     m = len(points)
-    v = flint.fmpq_mat(n, m, [points[j][i] for i in range(n) for j in range(m)])
+    v = flint.fmpz_mat(n, m, [points[j][i] for i in range(n) for j in range(m)])
     _require(v.rank() == n, "the vertices do not span R^n")
     _require(len(bases) == len(matrices), "one list of bases per transition matrix")
-    # every image M v_i, in the order of the checks, with the basis it is to be expressed on
-    order: list[tuple[int, int, tuple[int, ...]]] = []
-    images: dict[tuple[int, ...], list[list[flint.fmpq]]] = {}
+    # every image M v_i = N v_i / D (N integer), in the order of the checks, with the basis it is expressed on
+    order: list[tuple[int, int, str]] = []
+    images: dict[str, list[tuple[list[flint.fmpz], int]]] = {}
     for e, (instances, per_e) in enumerate(zip(matrices, bases)):
         _require(len(per_e) == len(instances), "one list of bases per Bernstein coefficient")
         for matrix, text in zip(instances, per_e):
             groups = str(text).split(",")
             _require(len(groups) == m, "one basis per vertex")
-            columns = (matrix * v).transpose().tolist()
+            numerator, denominator = matrix.numer_denom()
+            columns, denominator = (numerator * v).transpose().tolist(), int(denominator)
             for i, group in enumerate(groups):
-                basis = tuple(_ints(group, "basis"))
-                _require(len(basis) == n and all(0 <= j < m for j in basis), f"basis {basis} is malformed")
-                order.append((e, i, basis))
-                images.setdefault(basis, []).append(columns[i])
-    norms: dict[tuple[int, ...], list[tuple[int, int]]] = {}
-    for basis, columns in images.items():
-        sub = flint.fmpq_mat(n, n, [points[j][r] for r in range(n) for j in basis])
+                order.append((e, i, group))
+                images.setdefault(group, []).append((columns[i], denominator))
+    norms: dict[str, list[tuple[int, int]]] = {}
+    for group, columns in images.items():
+        basis = _ints(group, "basis")
+        _require(len(basis) == n and all(0 <= j < m for j in basis), f"basis {tuple(basis)} is malformed")
+        sub = flint.fmpz_mat(n, n, [points[j][r] for r in range(n) for j in basis])
         try:
-            solution = sub.solve(flint.fmpq_mat(n, len(columns), [c[r] for r in range(n) for c in columns]))
+            solution = sub.solve(flint.fmpz_mat(n, len(columns), [c[r] for r in range(n) for c, _ in columns]))
         except ZeroDivisionError:
-            raise CertificateError(f"basis {basis} is singular") from None
+            raise CertificateError(f"basis {tuple(basis)} is singular") from None
         numerator, denominator = solution.numer_denom()
-        rows, scale = numerator.tolist(), int(denominator)
-        norms[basis] = [(sum(abs(int(row[k])) for row in rows), scale) for k in range(len(columns))][::-1]
+        scale = int(denominator)
+        norms[group] = [(int(sum(map(abs, row))), scale * d)
+                        for row, (_, d) in zip(numerator.transpose().tolist(), columns)][::-1]
     best = (0, 1)  # the largest sum |c|, as numerator and denominator
-    for e, i, basis in order:
-        total, scale = norms[basis].pop()
-        _require(total < scale, f"{where}: T_{e} maps vertex {i} to norm {flint.fmpq(total, scale)} >= 1")
-        if total * best[1] > best[0] * scale:
-            best = (total, scale)
+    for e, i, group in order:
+        total, bound = norms[group].pop()
+        _require(total < bound, f"{where}: T_{e} maps vertex {i} to norm {flint.fmpq(total, bound)} >= 1")
+        if total * best[1] > best[0] * bound:
+            best = (total, bound)
     largest = flint.fmpq(*best)
     _require(fq(q(gamma)) == largest, f"gamma {where} is {largest}, not {gamma}")
     return largest

@@ -17,6 +17,7 @@ Verdict on a published set: ``refuted`` where it meets a refuted cell (with a ra
 """
 from __future__ import annotations
 
+import json
 from fractions import Fraction
 
 import flint
@@ -30,7 +31,6 @@ from ..expr import Node, ParseError, rational, to_sympy
 from ..outcome import Outcome, equals_algebraic, show
 from ..transcription import Claim, SchemeEntry
 from .criterion import parse_set, _set_tex
-from .factorization import analyse
 
 Bivariate = tuple[flint.fmpq_poly, ...]  # chi(x, t) as its coefficients of x^0, x^1, ... in QQ[t]
 
@@ -111,9 +111,20 @@ def _resultant_check(f: Bivariate, circle: flint.fmpq_poly, t: sympy.Symbol) -> 
         k += 1
 
 
+_REFUTATIONS: dict[tuple, tuple[Bivariate, list[tuple]]] = {}
+
+
 def verify_refutation(d: Difference, entry: dict, t: sympy.Symbol) -> tuple[Bivariate, list[tuple]]:
     """``det(x I - T_w)`` and the refuted open cells ``(lower, upper)`` (``Algebraic``, ``None`` for
-    infinite) of one product."""
+    infinite) of one product. A refutation met again with the same transition matrices (a certificate
+    that embeds another's) is not redone."""
+    key = (d.key, t.name, json.dumps(entry, sort_keys=True))
+    if key not in _REFUTATIONS:
+        _REFUTATIONS[key] = _verify_refutation(d, entry, t)
+    return _REFUTATIONS[key]
+
+
+def _verify_refutation(d: Difference, entry: dict, t: sympy.Symbol) -> tuple[Bivariate, list[tuple]]:
     word = entry["word"]
     require(isinstance(word, list) and word, "a refutation needs a non-empty word")
     chi = bivariate(entry["charpoly"], t)
@@ -306,12 +317,21 @@ def holder_text(low: flint.arb, high: flint.arb, attained: bool) -> str:
     return f"in [{floor4(low)}, {ceil4(high)}]"
 
 
+def multiplicity(mask: dict[int, flint.fmpq_poly], arity: int) -> int:
+    """The largest ``n`` with ``sigma_a^n | m(z)`` identically."""
+    n = 0
+    while n < len(mask) and divide(mask, arity, n + 1)[1]:
+        n += 1
+    return n
+
+
 def verify_holder(scheme: SchemeEntry, entry: dict) -> tuple[sympy.Rational, str]:
     """The Hoelder exponent at a special value of the family, as text."""
     value = exact.q(entry["value"])
-    _, special = analyse(scheme)
-    require(value in special and special[value].k + 1 == int(entry["power"]),
-            f"{value} is not a special value with n = {entry['power']}")
+    mask = mask_polys(scheme)
+    at = {n: flint.fmpq_poly([c(fq(value))]) for n, c in mask.items()}
+    require(multiplicity({n: c for n, c in at.items() if c != 0}, scheme.arity) == int(entry["power"])
+            > multiplicity(mask, scheme.arity), f"{value} is not a special value with n = {entry['power']}")
     return value, f"{show(value)}: {holder_text(*holder_bounds(scheme, entry))}"
 
 
@@ -446,10 +466,7 @@ def _end_json(end: End, sign: int, name: str) -> dict:
     if isinstance(value, Fraction):
         return {"exact": str(value), "decimal": f"{float(value):.10g}", "closed": closed}
     lo, hi = Number(value).enclosure(16)
-    t = sympy.Symbol(name)
-    poly = sympy.Poly([exact.q(str(c)) for c in reversed(value.poly.coeffs())], t)
-    integer = poly * sympy.ilcm(*[sympy.fraction(c)[1] for c in poly.all_coeffs()])
-    text = sympy.sstr(integer.as_expr(), order="lex").replace("**", "^")
+    text = integer_text(value.poly, name, "^")
     return {"exact": f"the root of {text} in [{value.lo}, {value.hi}]", "decimal": f"{float((lo + hi) / 2):.10g}",
             "closed": closed}
 
@@ -490,6 +507,18 @@ def truth(facts: dict, parts: list[tuple[Fraction, Fraction]], name: str, necess
                for key, intervals in (("holds", holds), ("fails", fails), ("undecided", undecided))}}
 
 
+def integer_text(poly: flint.fmpq_poly, name: str, power: str) -> str:
+    """The primitive integer multiple of ``poly`` as text, highest power first (``32*t^3 + 4*t - 1``
+    with ``power`` ``"^"``)."""
+    terms = [(k, int(c)) for k, c in enumerate(poly.numer().coeffs()) if c != 0][::-1]
+    text = ""
+    for k, c in terms:
+        monomial = "" if k == 0 else name if k == 1 else f"{name}{power}{k}"
+        body = str(abs(c)) if not monomial else monomial if abs(c) == 1 else f"{abs(c)}*{monomial}"
+        text += ("-" if c < 0 else "") + body if not text else (" - " if c < 0 else " + ") + body
+    return text
+
+
 def _approx(value: Algebraic | None, sign: int, name: str = "t") -> str:
     """An end for readers: a rational, or a decimal with the integer polynomial it is a root of."""
     if value is None:
@@ -497,10 +526,7 @@ def _approx(value: Algebraic | None, sign: int, name: str = "t") -> str:
     if value.rational is not None:
         return str(value.rational)
     lo, hi = Number(value).enclosure(10)
-    t = sympy.Symbol(name)
-    poly = sympy.Poly([exact.q(str(c)) for c in reversed(value.poly.coeffs())], t)
-    integer = sympy.Poly(poly.as_expr() * sympy.ilcm(*[sympy.fraction(c)[1] for c in poly.all_coeffs()]), t)
-    return f"{float((lo + hi) / 2):.8f} (root of {sympy.sstr(integer.as_expr(), order='lex')})"
+    return f"{float((lo + hi) / 2):.8f} (root of {integer_text(value.poly, name, '**')})"
 
 
 def _cell_text(lo: Algebraic | None, hi: Algebraic | None, name: str = "t") -> str:
