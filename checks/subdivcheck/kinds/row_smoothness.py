@@ -17,7 +17,7 @@ import sympy
 
 from ..exact import CertificateError
 from ..outcome import Outcome, require
-from ..transcription import Claim, SchemeEntry, laurent_terms
+from ..transcription import Claim, SchemeEntry
 from . import smoothness, structure
 from .criterion import _set_tex, parse_set
 from .symbol import Z, base_expr, solve_row
@@ -39,8 +39,14 @@ def slice_scheme(scheme: SchemeEntry, s: sympy.Expr, parameter: sympy.Symbol, ot
     fixed = {o: 0 for o in others}
     if j is not None:
         fixed[sympy.Symbol(scheme.family["index"])] = j
-    line = sympy.expand(sympy.powsimp(s.subs(fixed)))
-    mask = {n: sympy.Poly(c, parameter, domain=sympy.QQ) for n, c in laurent_terms(line, (parameter.name,), where).items()}
+    coefficients: dict[int, sympy.Expr] = {}
+    for term in sympy.Add.make_args(sympy.expand(s.subs(fixed))):
+        c, n = term.as_coeff_exponent(Z)
+        require(n.is_Integer and Z not in c.free_symbols and c.free_symbols <= {parameter},
+                f"{where}: not a Laurent polynomial in z over QQ[{parameter}]: {term}")
+        coefficients[int(n)] = coefficients.get(int(n), 0) + c
+    mask = {n: sympy.Poly(c, parameter, domain=sympy.QQ) for n, c in sorted(coefficients.items())
+            if sympy.expand(c) != 0}
     return SchemeEntry(f"{scheme.key}[{where}]", where, scheme.arity, parameter.name, mask, scheme.location,
                        scheme.printed, scheme.convention, (parameter.name,))
 

@@ -93,11 +93,17 @@ def derivatives(scheme: SchemeEntry, cofactor: sympy.Expr, count: int) -> list[s
     if scheme.family:
         f = scheme.family
         core = _family_derivatives(f["factor"], f["shift"], f["base"], f["index"], count)
-        b = [sympy.diff(cofactor, Z, n).subs(Z, 1) for n in range(count)]
+        b = _at_one(cofactor, count)
         return [sympy.expand(sum(sympy.binomial(n, m) * core[n - m] * b[m] for m in range(n + 1)))
                 for n in range(count)]
-    s = sympy.expand(base_expr(scheme) * cofactor)
-    return [sympy.expand(sympy.diff(s, Z, n).subs(Z, 1)) for n in range(count)]
+    return _at_one(base_expr(scheme) * cofactor, count)
+
+
+def _at_one(p: sympy.Expr, count: int) -> list[sympy.Expr]:
+    """``[p(1), ..., p^(count-1)(1)]`` of a Laurent polynomial ``p`` in ``z``, term by term:
+    ``(z^k)^(n)(1) = k (k-1) ... (k-n+1)``."""
+    terms = [term.as_coeff_exponent(Z) for term in sympy.Add.make_args(sympy.expand(p))]
+    return [sympy.expand(sum((c * sympy.ff(k, n) for c, k in terms), sympy.Integer(0))) for n in range(count)]
 
 
 def multiplicity_at(p: sympy.Expr, point: int, limit: int = 64) -> tuple[int, sympy.Expr]:
