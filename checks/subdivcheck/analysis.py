@@ -159,9 +159,25 @@ def _range(scheme: SchemeEntry, entry: dict) -> dict:
     if facts["difference"] is None:
         refuted = [(None, None)]
     necessary = facts["level"] == 0 or stable_shifts(scheme) is not None
+    truth = smoothness.truth(facts, parts, scheme.parameter, necessary)
     return {"level": facts["level"], "holds": parts, "fails": refuted,
-            "text": smoothness.derived_text(facts, parts, scheme.parameter),
-            "truth": smoothness.truth(facts, parts, scheme.parameter, necessary)}
+            "text": smoothness.derived_text(facts, parts, scheme.parameter), "truth": truth,
+            "unclosed_reason": unclosed_reason(facts, scheme.parameter, necessary) if truth["undecided"] else None}
+
+
+def unclosed_reason(facts: dict, name: str, necessary: bool) -> str:
+    """Why the ends of the undecided intervals of a level are not closed (issue #12): the segment
+    method certifies closed pieces only, so it cannot reach an end where the JSR tends to 1."""
+    k, d = facts["level"], facts["difference"]
+    if not necessary:
+        return (f"C^{k} is not certified false anywhere: the failure of the criterion implies 'not C^{k}' only "
+                f"with stable shifts, which are not certified for this mask")
+    if d is not None and d.degree >= 2:
+        return (f"the mask is not affine in {name} (the transition matrices of q_{k} have degree {d.degree} in {name}): "
+                f"the pieces are certified on closed segments by the Bernstein coefficients of T_e({name}), which "
+                f"cannot reach an end where the JSR tends to 1, and no parametric invariant polytope is tried")
+    return ("no certified polytope piece reaches these ends within the search limits (--polytopes, "
+            "--scan-points): a fixed polytope norm cannot reach an end where the JSR tends to 1")
 
 
 def algebraic_json(value: Algebraic | None) -> Any:
@@ -195,6 +211,10 @@ def answers(facts: dict) -> dict[str, Any]:
         exact_value = _exact_exponent(facts["holder_radius"], facts["arity"]) if attained else None
         if exact_value is not None:
             result["holder_lower"] = result["holder_upper"] = exact_value
+        if attained:
+            r, length = facts["holder_radius"]
+            result["holder_value"] = {"exact": exact_value or f"-log_{facts['arity']}({r})" + (f"/{length}" if length > 1 else ""),
+                                      "decimal": lo.mid().str(10, radius=False)}
     if facts["parameter"] is not None:
         result["ranges"] = [{
             "k": r["level"],
@@ -202,7 +222,7 @@ def answers(facts: dict) -> dict[str, Any]:
             else [_criterion_part(p) for p in facts["huang_sets"][r["level"]]],
             "holds": [[str(a), str(b)] for a, b in r["holds"]],
             "fails": [[algebraic_json(lo), algebraic_json(hi)] for lo, hi in r["fails"]],
-            "truth": r["truth"],
+            "truth": r["truth"], "unclosed_reason": r["unclosed_reason"],
         } for r in facts["ranges"]]
     else:
         result["convergent"] = facts["convergent"]

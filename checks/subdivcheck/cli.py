@@ -115,14 +115,19 @@ def summary(a: dict[str, Any]) -> str:
             fails = "" if a["not_smooth_k"] is None else f", C^{a['not_smooth_k']} certified false"
             lines.append(f"smoothness (exact criterion): {smooth}{fails}")
         lines.append(f"  how: {a['reason']}")
-        if a["holder_lower"] is not None:
-            exact_text = " (exact: the joint spectral radius is attained)" if a.get("holder_exact") else ""
-            lines.append(f"Hoelder exponent in [{a['holder_lower']}, {a['holder_upper']}]{exact_text}")
+        if a.get("holder_value"):
+            value = a["holder_value"]
+            lines.append(f"Hoelder exponent {value['exact']} = {value['decimal']} (exact: the joint spectral radius "
+                         f"is attained), in [{a['holder_lower']}, {a['holder_upper']}]")
+        elif a["holder_lower"] is not None:
+            lines.append(f"Hoelder exponent in [{a['holder_lower']}, {a['holder_upper']}]")
     for r in a.get("ranges", []):
         holds = " U ".join(f"[{lo}, {hi}]" for lo, hi in r["holds"]) or "nowhere"
         fails = " U ".join(f"({_end(lo, '-oo')}, {_end(hi, 'oo')})" for lo, hi in r["fails"]) or "nowhere"
         undecided = " U ".join(_interval(i) for i in r["truth"]["undecided"]) or "nowhere"
         lines.append(f"C^{r['k']}: certified on {holds}; certified false on {fails}; undecided on {undecided}")
+        if r.get("unclosed_reason"):
+            lines.append(f"  ends not closed ({undecided}): {r['unclosed_reason']}")
     return "\n".join(lines)
 
 

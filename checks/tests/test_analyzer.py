@@ -108,6 +108,22 @@ def test_non_convergent_scheme_has_class_zero_and_a_negative_exponent():
     a = analyze(3, "-6,2/7,1,7,5/7")
     assert (a["convergent"], a["not_smooth_k"], a["smooth_k"]) == (False, 0, None)
     assert Fraction(a["holder_upper"]) < 0
+    text = run("analyze", "--arity", "3", "--mask", "-6,2/7,1,7,5/7").stdout
+    assert "not convergent: C^0 is certified false" in text and "C^-1" not in text
+    assert "Hoelder exponent -" in text  # the negative exponent, as such
+
+
+def test_non_affine_mask_says_which_ends_it_could_not_close():
+    """The four-point scheme with w = t^2 is polynomial, not affine, in t: the segment method
+    (Bernstein coefficients) certifies closed pieces, and the answer names the ends left open."""
+    result = run("analyze", "--arity", "2", "--param", "t", "--mask", "-t^2,0,1/2+t^2,1,1/2+t^2,0,-t^2",
+                 "--max-level", "0", "--json")
+    assert result.returncode == 0, result.stderr
+    level0 = json.loads(result.stdout)["ranges"][0]
+    assert level0["truth"]["undecided"] and "the mask is not affine in t" in level0["unclosed_reason"]
+    text = run("analyze", "--arity", "2", "--param", "t", "--mask", "-t^2,0,1/2+t^2,1,1/2+t^2,0,-t^2",
+               "--max-level", "0").stdout
+    assert "ends not closed ((" in text and "Bernstein coefficients" in text
 
 
 def test_expressions_are_echoed_in_the_input_grammar():
