@@ -7,6 +7,7 @@ QQ is done with python-flint (``fmpq_poly``, ``fmpq_mat``, ``arb``).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from decimal import Decimal, InvalidOperation
 from fractions import Fraction
 from math import gcd
 from typing import Any
@@ -183,7 +184,22 @@ def algebraic(data: dict) -> Algebraic:
             raise CertificateError(f"algebraic number: {lo} is not a root of {p}")
     elif p(lo) == 0 or p(hi) == 0 or sturm_count(p, lo, hi) != 1:
         raise CertificateError(f"algebraic number: [{lo}, {hi}] does not isolate one root of {p}")
+    if data.get("approx") is not None:
+        verify_decimal(p, lo, hi, data["approx"])
     return Algebraic(p, lo, hi)
+
+
+def verify_decimal(p: flint.fmpq_poly, lo: flint.fmpq, hi: flint.fmpq, text: object) -> None:
+    """The decimal ``text`` is the root of ``p`` in ``[lo, hi]`` to within one unit of its last digit:
+    the root lies in ``[d - u, d + u]`` (``u`` that unit), i.e. in its meet with ``[lo, hi]``."""
+    try:
+        decimal = Decimal(str(text))
+        value, unit = Fraction(decimal), Fraction(Decimal(1).scaleb(decimal.as_tuple().exponent))
+    except (InvalidOperation, ValueError, TypeError):
+        raise CertificateError(f"algebraic number: malformed decimal {text!r}") from None
+    u, v = max(lo, fq(value - unit)), min(hi, fq(value + unit))
+    if not (u <= v and (p(u) == 0 or (u < v and sturm_count(p, u, v) == 1))):
+        raise CertificateError(f"algebraic number: the decimal {text} is not the root of {p} in [{lo}, {hi}]")
 
 
 def less(a: Algebraic, b: Algebraic) -> bool:

@@ -354,7 +354,6 @@ def worked_tex(data: dict[str, Any], certs: dict[str, dict], proofs: Path) -> st
     sets = E.exact_sets(claim, cert)
     refs = cert.get("refutations") or []
     pieces = cert.get("pieces") or []
-    search = cert.get("search") or {}
     words = ", ".join("$T_{%s}$" % "".join(str(e) for e in r.get("word", [])) for r in refs)
     items = [
         (r"\texttt{mask}, \texttt{arity}, \texttt{parameter}",
@@ -381,8 +380,6 @@ def worked_tex(data: dict[str, Any], certs: dict[str, dict], proofs: Path) -> st
          r"sample where $\rho(T_w) > 1$: not $C^k$ on the whole cell"),
         (r"\texttt{holder}", r"at a special value, a polytope and a scale giving bounds of the "
          r"H\"older exponent"),
-        (r"\texttt{search}", rf"how the prover found them ({search.get('polytopes', 0)} "
-         rf"polytopes, products up to length {search.get('word_length', 0)}); no check uses it"),
     ]
     var = C.param_tex(sets.parameter) if sets else "t"
     example = cells_tex(refs[-1], str(cert.get("parameter") or "t")) if refs else ""

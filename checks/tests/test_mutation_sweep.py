@@ -54,8 +54,9 @@ def test_no_mutant_is_caught_only_by_a_crash(sweep: list[dict]) -> None:
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="certificates still carry numbers no check reads "
-                   "(decimal approximations, search settings, symbols the checker rebuilds)")
+@pytest.mark.xfail(strict=True, reason="some kinds still carry numbers no check reads (e.g. a sufficiency "
+                   "certificate's search); in the smoothness family the survivors are still-valid proofs "
+                   "(another polytope vertex, sample or word the checker re-verifies)")
 def test_every_number_in_a_certificate_is_checked(sweep: list[dict]) -> None:
     assert by_kind(sweep, "survived") == {}
 

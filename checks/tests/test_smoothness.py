@@ -331,6 +331,8 @@ WHICH_CHECK = {  # corruption -> the message of the check that must catch it
                            "algebraic number: .*(not irreducible|is not a root|does not isolate)"),
     "isolating interval": (C + "thm3.2", lambda d: _candidate(d)["interval"].__setitem__(1, "1"),
                            "does not isolate one root|not sorted with disjoint intervals"),
+    "decimal of a candidate": (C + "thm3.2", lambda d: _candidate(d).__setitem__("approx", "0.3"),
+                               r"algebraic number: the decimal 0\.3 is not the root of"),
 }
 
 

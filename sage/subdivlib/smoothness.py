@@ -349,9 +349,6 @@ def certificate(scheme: Scheme, level: int, criterion_cells: list[tuple[Any, Any
         "difference": {"q": encode.laurent(PolynomialRing(scheme.ring, "z")(
             [ds.coefficients.get(n, 0) for n in range(low, max(ds.coefficients) + 1)]), low),
             "index": list(ds.index)},
-        "search": {"window": [encode.rational(QQ(x)) for x in data["window"]],
-                   "scan_points": limits.scan_points, "word_length": word_length(scheme.arity, limits),
-                   "polytopes": cover.polytopes, "exhausted": cover.exhausted},
         "refutations": [_refutation(c, o) for c, o in zip(data["refutations"], data["outside"])],
         "pieces": [_piece(p) for p in cover.pieces],
         "certified": [[encode.rational(lo), encode.rational(hi)] for lo, hi in merged(cover.pieces)],

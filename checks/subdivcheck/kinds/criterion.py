@@ -237,6 +237,8 @@ def compare_special(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Out
         require(entry["k"] == special[value].k, f"k at {value} differs")
         charpolys = [at(entries, value).charpoly() for entries in matrices]
         levels = [decide_flint(charpolys, scheme.arity, level) for level in range(entry["k"] + 1)]
+        require([e["level"] for e in entry["levels"]] == list(range(entry["k"] + 1)),
+                f"the levels at {value} are not 0..{entry['k']}")
         require(levels == [e["holds"] for e in entry["levels"]], f"decisions at {value} differ")
         highest[value] = next((i - 1 for i, h in enumerate(levels) if not h), len(levels) - 1)
     value = published_rational(claim, "at")

@@ -11,8 +11,8 @@ from .. import exact
 from ..local import at, verify_charpoly
 from ..outcome import Outcome, decide, published_rational, require
 from ..transcription import Claim, SchemeEntry, TranscriptionError, expression
-from .factorization import analyse
-from .structure import local_matrices
+from .factorization import analyse, extract
+from .structure import local_matrices, symbol
 
 X = sympy.Symbol("x")
 
@@ -96,6 +96,9 @@ def compare(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome:
 def compare_special(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome:
     """Eigenvalues at a special parameter value: rebuilt over QQ at that value."""
     generic, special = analyse(scheme)
+    _, remainder = extract(symbol(scheme), scheme.arity, scheme.parameter)
+    require(sympy.expand(exact.poly(certificate["obstruction"]).as_expr() - remainder.as_expr()) == 0,
+            "the obstruction is not the remainder of m(z) / sigma_a^(k+1) modulo sigma_a")
     value = published_rational(claim, "at")
     listed = {exact.q(e["value"]): e for e in certificate["special"]}
     require(set(listed) == set(special), "the certificate's special values are not the special values")
