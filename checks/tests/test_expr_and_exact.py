@@ -53,6 +53,19 @@ def test_bad_algebraic_numbers_are_rejected(data):
         algebraic(data)
 
 
+@pytest.mark.parametrize("approx,valid", [
+    ("1.41421356237310", True), ("1.414", True), ("1.4142135623731", True), ("2", True),  # to the last digit
+    ("1.41421356237307", False), ("1.412", False), ("1.6", False), ("x", False),
+])
+def test_the_decimal_of_an_algebraic_number_is_checked(approx, valid):
+    """sqrt(2) = 1.41421356237309504...: a decimal must be it to within one unit of its last digit."""
+    if valid:
+        algebraic({**SQRT2, "approx": approx})
+    else:
+        with pytest.raises(CertificateError, match="decimal"):
+            algebraic({**SQRT2, "approx": approx})
+
+
 def test_schur_cohn_against_known_roots():
     q = flint.fmpq
     assert schur_stable([q(1, 4), q(0), q(1)]) is True  # roots +-i/2
