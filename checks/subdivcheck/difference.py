@@ -86,7 +86,8 @@ def t_poly(p: sympy.Poly) -> flint.fmpq_poly:
 def mask_polys(scheme) -> dict[int, flint.fmpq_poly]:
     """The mask ``{n: m_n(t)}`` of a one-parameter scheme, coefficients in python-flint."""
     t = sympy.Symbol(scheme.parameter)
-    return {n: t_poly(sympy.Poly(c.as_expr(), t, domain=sympy.QQ)) for n, c in scheme.mask.items()}
+    return {n: t_poly(c if c.gens == (t,) else sympy.Poly(c.as_expr(), t, domain=sympy.QQ))
+            for n, c in scheme.mask.items()}
 
 
 def divide(coefficients: dict[int, flint.fmpq_poly], arity: int,
