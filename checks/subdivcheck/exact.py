@@ -7,7 +7,9 @@ QQ is done with python-flint (``fmpq_poly``, ``fmpq_mat``, ``arb``).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from decimal import Decimal, InvalidOperation
 from fractions import Fraction
+from math import gcd
 from typing import Any
 
 import flint
@@ -121,12 +123,16 @@ def schur_stable(coefficients: list[flint.fmpq]) -> bool:
         p.pop()
     if not p:
         raise CertificateError("Schur-Cohn test of the zero polynomial")
+    # integer coefficients, divided by their content after each step (a positive factor changes no test)
+    p = [int(c) for c in flint.fmpq_poly(p).numer().coeffs()]
     while len(p) > 1:
         c0, cn = p[0], p[-1]
         if abs(c0) >= abs(cn):
             return False
         n = len(p) - 1
         p = [cn * p[i] - c0 * p[n - i] for i in range(1, n + 1)]
+        content = gcd(*p)
+        p = [c // content for c in p] if content > 1 else p
     return True
 
 
@@ -178,7 +184,22 @@ def algebraic(data: dict) -> Algebraic:
             raise CertificateError(f"algebraic number: {lo} is not a root of {p}")
     elif p(lo) == 0 or p(hi) == 0 or sturm_count(p, lo, hi) != 1:
         raise CertificateError(f"algebraic number: [{lo}, {hi}] does not isolate one root of {p}")
+    if data.get("approx") is not None:
+        verify_decimal(p, lo, hi, data["approx"])
     return Algebraic(p, lo, hi)
+
+
+def verify_decimal(p: flint.fmpq_poly, lo: flint.fmpq, hi: flint.fmpq, text: object) -> None:
+    """The decimal ``text`` is the root of ``p`` in ``[lo, hi]`` to within one unit of its last digit:
+    the root lies in ``[d - u, d + u]`` (``u`` that unit), i.e. in its meet with ``[lo, hi]``."""
+    try:
+        decimal = Decimal(str(text))
+        value, unit = Fraction(decimal), Fraction(Decimal(1).scaleb(decimal.as_tuple().exponent))
+    except (InvalidOperation, ValueError, TypeError):
+        raise CertificateError(f"algebraic number: malformed decimal {text!r}") from None
+    u, v = max(lo, fq(value - unit)), min(hi, fq(value + unit))
+    if not (u <= v and (p(u) == 0 or (u < v and sturm_count(p, u, v) == 1))):
+        raise CertificateError(f"algebraic number: the decimal {text} is not the root of {p} in [{lo}, {hi}]")
 
 
 def less(a: Algebraic, b: Algebraic) -> bool:
@@ -186,7 +207,7 @@ def less(a: Algebraic, b: Algebraic) -> bool:
     return a.hi < b.lo
 
 
-def crossing_candidates(entries: list[dict], crossings: list[sympy.Poly]) -> list[Algebraic]:
+def crossing_candidates(entries: list[dict], crossings: list[sympy.Poly | flint.fmpq_poly]) -> list[Algebraic]:
     """The certificate's ``candidates``, verified to be all the real roots of the crossing polynomials
     (sorted, each a root of their square-free product, as many as that product has real roots)."""
     candidates = [algebraic(c) for c in entries]
@@ -194,7 +215,7 @@ def crossing_candidates(entries: list[dict], crossings: list[sympy.Poly]) -> lis
         raise CertificateError("candidates are not sorted with disjoint intervals")
     product = flint.fmpq_poly([1])
     for p in crossings:
-        product *= flint_poly(p)
+        product *= p if isinstance(p, flint.fmpq_poly) else flint_poly(p)
     radical_f = product / product.gcd(product.derivative()) if product.degree() > 0 else product
     if not all(radical_f % c.poly == 0 for c in candidates):
         raise CertificateError("a candidate is not a crossing")
