@@ -22,12 +22,9 @@ import flint
 import sympy
 
 from . import exact
-from .exact import CertificateError, fq
-from .kinds.factorization import sigma
+from .algebra import Z, require, sigma, symbol
+from .exact import fq
 from .polytope import verify_polytope_norm
-from .kinds.structure import symbol
-
-Z = sympy.Symbol("z")
 
 
 @dataclass(frozen=True)
@@ -51,8 +48,16 @@ class Difference:
 
 
 def index_range(low: int, high: int, arity: int) -> tuple[int, int]:
+    """``I = [floor(al/(a-1)), max(ceil(be/(a-1)) - 1, floor(al/(a-1)))]`` for a mask on ``[al, be]``."""
     p = low // (arity - 1)
     return p, max(-(-high // (arity - 1)) - 1, p)
+
+
+def transition_matrices(mask: dict, arity: int, zero: object) -> tuple[tuple[int, int], list[list[list]]]:
+    """The index range ``I`` and ``(T_e)_{ij} = mask_{a i - j + e}`` (``i, j`` in ``I``, ``e < a``)."""
+    p, r = index_range(min(mask), max(mask), arity)
+    indices = range(p, r + 1)
+    return (p, r), [[[mask.get(arity * i - j + e, zero) for j in indices] for i in indices] for e in range(arity)]
 
 
 def t_poly(p: sympy.Poly) -> flint.fmpq_poly:
@@ -85,11 +90,8 @@ def difference(scheme, level: int, value: sympy.Rational | None = None, scale: b
         return None
     factor = sympy.Integer(a) ** level if scale else sympy.Integer(1)
     q = {n: t_poly(c * factor) for n, c in coefficients.items() if not c.is_zero}
-    p, r = index_range(min(q), max(q), a)
-    zero = flint.fmpq_poly([])
-    matrices = tuple(tuple(tuple(q.get(a * i - j + e, zero) for j in range(p, r + 1)) for i in range(p, r + 1))
-                     for e in range(a))
-    return Difference(a, q, (p, r), matrices)
+    index, matrices = transition_matrices(q, a, flint.fmpq_poly([]))
+    return Difference(a, q, index, tuple(tuple(tuple(row) for row in m) for m in matrices))
 
 
 def scaled(d: Difference, factor: flint.fmpq) -> Difference:
@@ -136,11 +138,6 @@ def word_product(d: Difference, word: list[int], value: flint.fmpq) -> flint.fmp
         require(isinstance(e, int) and 0 <= e < d.arity, f"bad letter {e!r} in a word")
         result = result * d.at(e, value)
     return result
-
-
-def require(condition: bool, message: str) -> None:
-    if not condition:
-        raise CertificateError(message)
 
 
 def not_stable(p: flint.fmpq_poly) -> bool:

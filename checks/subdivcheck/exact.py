@@ -94,23 +94,41 @@ def sturm_count(p: flint.fmpq_poly, lo: flint.fmpq, hi: flint.fmpq) -> int:
         sequence.append(_primitive(remainder))
 
     def changes(x: flint.fmpq) -> int:
-        signs = [s for s in (_sign(f(x)) for f in sequence) if s != 0]
+        signs = [s for s in (sign(f(x)) for f in sequence) if s != 0]
         return sum(1 for a, b in zip(signs, signs[1:]) if a != b)
 
     return changes(lo) - changes(hi)
 
 
-def _sign(value: flint.fmpq) -> int:
+def sign(value: flint.fmpq) -> int:
+    """The sign ``-1, 0, 1`` of an exact number."""
     return (value > 0) - (value < 0)
+
+
+def cauchy_bound(p: flint.fmpq_poly) -> flint.fmpq:
+    """Cauchy's bound ``1 + max |c_i / c_n|``: every root has a smaller modulus (degree >= 1)."""
+    coeffs = p.coeffs()
+    return 1 + max(abs(c) for c in coeffs[:-1]) / abs(coeffs[-1])
 
 
 def real_root_count(p: flint.fmpq_poly) -> int:
     """Number of distinct real roots, with Cauchy's bound."""
     if p.degree() <= 0:
         return 0
-    coeffs = p.coeffs()
-    bound = 1 + max(abs(c) for c in coeffs[:-1]) / abs(coeffs[-1])
+    bound = cauchy_bound(p)
     return sturm_count(p, -bound - 1, bound + 1)
+
+
+def are_real_roots(p: flint.fmpq_poly, values: list[flint.fmpq]) -> bool:
+    """``values`` are all the distinct real roots of ``p != 0``: each is a root, they are distinct,
+    and Sturm counts no other (the certificate lists them; the checker substitutes and counts)."""
+    return (p != 0 and len(set(values)) == len(values) and all(p(v) == 0 for v in values)
+            and real_root_count(p) == len(values))
+
+
+def rational_roots(p: flint.fmpq_poly) -> list[flint.fmpq]:
+    """The distinct rational roots of ``p != 0``: the roots of its linear factors over QQ, sorted."""
+    return sorted(-f.coeffs()[0] / f.coeffs()[1] for f, _ in p.factor()[1] if f.degree() == 1)
 
 
 def schur_stable(coefficients: list[flint.fmpq]) -> bool:
@@ -148,15 +166,19 @@ class Algebraic:
         return -self.poly.coeffs()[0] if self.poly.degree() == 1 else None
 
     def sympy(self) -> sympy.Expr:
-        """Its exact value: a rational, a radical for degree 2, else a ``CRootOf``."""
-        x = sympy.Symbol("x")
-        p = sympy.Poly([q(str(c)) for c in reversed(self.poly.coeffs())], x)
-        lo, hi = q(str(self.lo)), q(str(self.hi))
-        candidates = sympy.roots(p, x) if p.degree() <= 2 else {}
-        for root in (list(candidates) or p.real_roots()):
-            if root.is_real and lo <= root <= hi:
-                return sympy.nsimplify(root) if root.is_Rational else sympy.radsimp(root)
-        raise CertificateError("no root in the isolating interval")
+        """Its exact value: a rational; for ``x^2 + b x + c`` the root ``(-b +- sqrt(b^2 - 4c)) / 2``,
+        the larger exactly when the interval starts beyond the midpoint ``-b/2`` or between the two
+        roots (``p(lo) < 0``); else ``CRootOf(poly, i)``, ``i`` the number of real roots below the
+        interval (Sturm counting)."""
+        if self.rational is not None:
+            return q(str(self.rational))
+        coefficients = [q(str(c)) for c in self.poly.coeffs()]
+        if self.poly.degree() == 2:
+            c, b, _ = coefficients
+            larger = self.lo > -self.poly.coeffs()[1] / 2 or self.poly(self.lo) < 0
+            return sympy.radsimp((-b + (1 if larger else -1) * sympy.sqrt(b**2 - 4 * c)) / 2)
+        below = sturm_count(self.poly, -cauchy_bound(self.poly) - 1, self.lo)
+        return sympy.CRootOf(sympy.Poly(coefficients[::-1], sympy.Symbol("x")), below)
 
 
 def algebraic(data: dict) -> Algebraic:

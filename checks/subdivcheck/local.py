@@ -26,24 +26,47 @@ def huang_orders(width: int, arity: int) -> list[int]:
     return [n] if arity % 2 == 0 else [n, n - 1]
 
 
-def build(mask: Mask, arity: int, offsets2: list[int], zero: sympy.Poly) -> list[list[sympy.Poly]]:
-    """The local matrix on the window, after checking that the window is invariant."""
+def outside(mask: dict, arity: int, offsets2: list[int]) -> tuple[int, int] | None:
+    """A fine offset of the window that uses a coarse offset outside it (``(j2, i2)``, doubled), or
+    ``None``: the window is invariant (every fine point depends only on coarse points of the window)."""
     inside = set(offsets2)
-    if len({o % 2 for o in offsets2}) != 1 or (offsets2[0] % 2 == 1 and arity % 2 == 0):
-        raise CertificateError(f"window {offsets2} is not a mark-point window for arity {arity}")
     for j2 in offsets2:
         for n in mask:
             i2, rest = divmod(j2 - 2 * n, arity)
             if rest == 0 and (i2 - j2) % 2 == 0 and i2 not in inside:
-                raise CertificateError(f"window {offsets2} is not invariant: fine offset {j2}/2 "
-                                       f"uses coarse offset {i2}/2")
+                return j2, i2
+    return None
+
+
+def is_invariant(mask: dict, arity: int, offsets2: list[int]) -> bool:
+    return outside(mask, arity, offsets2) is None
+
+
+def entries(mask: dict, arity: int, offsets2: list[int], zero: object) -> list[list]:
+    """``Mbar[j, j'] = m_{j - a j'}`` on the window (offsets doubled)."""
     return [[mask.get((j2 - arity * i2) // 2, zero) if (j2 - arity * i2) % 2 == 0 else zero
              for i2 in offsets2] for j2 in offsets2]
 
 
+def build(mask: Mask, arity: int, offsets2: list[int], zero: sympy.Poly) -> list[list[sympy.Poly]]:
+    """The local matrix on the window, after checking that the window is invariant."""
+    if len({o % 2 for o in offsets2}) != 1 or (offsets2[0] % 2 == 1 and arity % 2 == 0):
+        raise CertificateError(f"window {offsets2} is not a mark-point window for arity {arity}")
+    uses = outside(mask, arity, offsets2)
+    if uses is not None:
+        raise CertificateError(f"window {offsets2} is not invariant: fine offset {uses[0]}/2 "
+                               f"uses coarse offset {uses[1]}/2")
+    return entries(mask, arity, offsets2, zero)
+
+
+def polys(rows: list[list[sympy.Expr]], parameter: sympy.Symbol) -> list[list[sympy.Poly]]:
+    """A matrix of expressions as polynomials in the parameter over QQ."""
+    return [[sympy.Poly(e, parameter, domain=sympy.QQ) for e in row] for row in rows]
+
+
 def at(entries: list[list[sympy.Poly]], value: sympy.Rational) -> flint.fmpq_mat:
-    n = len(entries)
-    return flint.fmpq_mat(n, n, [fq(e.eval(value) if not e.is_zero else 0) for row in entries for e in row])
+    n, m = len(entries), len(entries[0]) if entries else 0
+    return flint.fmpq_mat(n, m, [fq(e.eval(value) if not e.is_zero else 0) for row in entries for e in row])
 
 
 def verify_charpoly(entries: list[list[sympy.Poly]], charpoly: sympy.Poly) -> None:

@@ -6,6 +6,7 @@ from typing import Any
 
 import sympy
 
+from .algebra import require  # noqa: F401  (re-exported: the kinds' one failed-check helper)
 from .exact import Algebraic, CertificateError, q
 from .expr import Node, ParseError, parse, to_arb
 from .transcription import Claim, SchemeEntry, TranscriptionError, expression
@@ -125,7 +126,3 @@ def parse_constant(text: str, where: str) -> Node:
     except ParseError as error:
         raise TranscriptionError(f"{where}: {error}") from None
 
-
-def require(condition: bool, message: str) -> None:
-    if not condition:
-        raise CertificateError(message)

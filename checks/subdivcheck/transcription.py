@@ -152,6 +152,14 @@ def expression(text: Any, symbols: set[str], where: str) -> sympy.Expr:
         raise TranscriptionError(f"{where}: {error}") from None
 
 
+def formula(text: object, symbols: set[str], where: str) -> sympy.Expr:
+    """A published formula whose exponents may be expressions in ``symbols`` (``z^(a-1)``, ``1/a^k``)."""
+    try:
+        return to_sympy(parse(str(text), symbols, free_exponents=True))
+    except (ParseError, ZeroDivisionError) as error:
+        raise TranscriptionError(f"{where}: {error}") from None
+
+
 def laurent_terms(value: sympy.Expr, parameters: tuple[str, ...], where: str) -> dict[int, sympy.Expr]:
     """``{n: a_n}`` of a Laurent polynomial in ``z`` with coefficients polynomial in the parameters."""
     z = sympy.Symbol("z")

@@ -17,65 +17,19 @@ import tempfile
 from collections import Counter
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
-from typing import Callable
 
 import flint
 import sympy
 
 from .exact import CertificateError
 from .expr import ParseError
-from .kinds import criterion, factorization, point_smoothness, precision, smoothness, spectrum, structure
-from .kinds import proof, pseudo_spline, row_smoothness, symbol
-from .kinds import background, construction, difference, iff, method, reach
+from .kinds import REFERENCES, registry, structure
 from .outcome import VERDICTS, Outcome
 from .progress import Progress
 from .transcription import MULTI_SCHEME, NO_CERTIFICATE, ORIGINS, Claim, SchemeEntry, Transcription, TranscriptionError, load
 
 FORMAT = "subdivcheck-certificate/1"
-Compare = Callable[[Claim, SchemeEntry, dict], Outcome]
-COMPARE: dict[str, Compare] = {
-    "mask": structure.mask,
-    "width": structure.width_claim,
-    "local_order": structure.local_order,
-    "local_matrix": structure.local_matrix,
-    "eigenvalues": spectrum.compare,
-    "special_eigenvalues": spectrum.compare_special,
-    "factorization": factorization.compare,
-    "criterion": criterion.compare,
-    "special_criterion": criterion.compare_special,
-    "precision": precision.compare,
-    "continuity": smoothness.compare,
-    "special_continuity": point_smoothness.compare,
-    "table_row": symbol.compare_row,
-    "base_symbol": symbol.compare_base,
-    "lemma": symbol.compare_lemma,
-    "row_continuity": row_smoothness.compare,
-    "proof": proof.compare,
-    "pseudo_spline": pseudo_spline.compare,
-    # Huang 2006: Theorems 1-2 and Remark 1 (kinds/difference.py), Step 4 and Section 4
-    # (kinds/method.py), Section 3 (kinds/construction.py)
-    "difference_spectrum": difference.compare_spectrum,
-    "romani": difference.compare_romani,
-    "windows": difference.compare_windows,
-    "rules": difference.compare_rules,
-    "step4": method.compare_step4,
-    "criterion_endpoint": method.compare_endpoint,
-    "max_level": method.compare_max_level,
-    "max_continuity": reach.compare,
-    "construction": construction.compare,
-    # Huang 2006: Theorems 1-2, Step 4 and Section 1.2 read as printed, "C^k iff criterion" (kinds/iff.py)
-    "sufficiency": iff.compare_sufficiency,
-    "necessity": iff.compare_necessity,
-    # statements of the introductions, Section 1.1 and Remark 6 (kinds/background.py)
-    "bspline": background.compare_bspline,
-    "stencil_sums": background.compare_stencil_sums,
-    "tradeoff": background.compare_tradeoff,
-    "column_indexing": background.compare_column_indexing,
-}
-#: kinds whose certificate names, per instance, other claims (by these keys, each key the kind of the
-#: claim named) whose certificates the checker reads and passes on as ``referenced``
-REFERENCES: dict[str, tuple[str, ...]] = {"necessity": ("criterion", "continuity"),
-                                          "tradeoff": ("precision", "max_continuity", "special_continuity")}
+COMPARE = registry()  # claim kind -> its check (each kind module registers its own)
 
 
 class CheckError(RuntimeError):

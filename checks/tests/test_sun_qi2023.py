@@ -35,6 +35,9 @@ def _bump_term(data: dict) -> None:
 
 CORRUPTIONS = {
     "row: solved parameter": (P + "table2.row2.alphas", lambda d: _bump_term(d["alphas"]["alpha1"])),
+    "row: singular pivots": (P + "table2.row2.alphas", lambda d: d["pivots"].__setitem__(0, 0)),
+    "row: obstruction": (P + "sec4.2.no_i1", lambda d: _bump_term(d["obstruction"][1])),
+    "row: claimed solvable": (P + "sec4.2.no_i1", lambda d: d.__setitem__("solvable", True)),
     "row: generation degree": (P + "table3.row2", lambda d: d["generation"].__setitem__("offset", 7)),
     "row: refinement degree": (P + "table4.row2", lambda d: d["refinement"].__setitem__("degree", 5)),
     "row: special value": (P + "table3.row2.reproduction", lambda d: d["rise"][0].__setitem__("value", "1/8")),
@@ -61,7 +64,10 @@ CAUGHT_BY = {
     'row: family sample': 'the family at j = 4 differs from the transcription',
     'row: generation degree': 'generation degree differs',
     'row: refinement degree': 'refinement degree differs',
-    'row: solved parameter': 'alpha1 differs',
+    'row: solved parameter': "the certificate's values do not solve the pivot equations",
+    'row: singular pivots': 'the pivot equations do not determine the unknowns (singular coefficient matrix)',
+    'row: obstruction': 'the obstruction differs',
+    'row: claimed solvable': 'solvability differs',
     'row: special value': 'special values differ',
 }
 

@@ -170,36 +170,36 @@ def perturbation(ring: Any, order: int) -> dict[int, Any]:
     return b
 
 
-def solve_primal(symbol: Symbol, unknowns: list[Any], degree: int) -> tuple[dict | None, list[Any]]:
+def solve_primal(symbol: Symbol, unknowns: list[Any], degree: int) -> tuple[dict, list[int], list[Any]]:
     """Solve ``S(1) = 2``, ``S^(k)(1) = 0`` (``k = 1..degree``) for the ``unknowns`` (linear in them).
 
-    Returns the solution (values in ``R``, or ``None`` if the system has none) and the equations
-    left over once it is substituted (zero when solvable; otherwise the obstruction)."""
+    Returns ``(values, pivots, obstruction)``: ``pivots`` are equations whose coefficient matrix in
+    the unknowns is square and nonsingular (so they determine the unknowns uniquely), ``values``
+    their solution (polynomial in the other variables) and ``obstruction`` the numerators of the
+    other equations at ``values`` that do not vanish (empty exactly when the system is solvable)."""
     from sage.all__sagemath_modules import matrix, vector
 
     equations = symbol.derivatives(degree + 1)
     equations[0] -= symbol.arity
     field = symbol.ring.fraction_field()
-    rows = [[field(e.coefficient({u: 1}).subs({v: 0 for v in unknowns})) if e.degree(u) == 1 else field(0)
-             for u in unknowns] for e in equations]
-    rhs = [-field(e.subs({u: 0 for u in unknowns})) for e in equations]
     for e in equations:
         if any(e.degree(u) > 1 for u in unknowns):
             raise ValueError("equations are not linear in the unknowns")
-    m, v = matrix(field, rows), vector(field, rhs)
-    try:
-        x = m.solve_right(v)
-    except ValueError:
-        pivots = m.pivot_rows()
-        sub = m.matrix_from_rows(pivots).solve_right(vector(field, [rhs[i] for i in pivots]))
-        left = [field(sum(m[i, c] * sub[c] for c in range(len(unknowns))) - rhs[i]) for i in range(len(rhs))]
-        return None, [symbol.ring(f.numerator()) for f in left if f != 0]
-    solution = {}
+    rows = [[field(e.coefficient({u: 1}).subs({v: 0 for v in unknowns})) if e.degree(u) == 1 else field(0)
+             for u in unknowns] for e in equations]
+    rhs = [-field(e.subs({u: 0 for u in unknowns})) for e in equations]
+    m = matrix(field, rows)
+    pivots = [int(i) for i in m.pivot_rows()]
+    if len(pivots) != len(unknowns):
+        raise ValueError("the reproduction conditions do not determine the unknowns")
+    x = m.matrix_from_rows(pivots).solve_right(vector(field, [rhs[i] for i in pivots]))
+    values = {}
     for u, value in zip(unknowns, x):
         if not value.denominator().is_constant():
             raise ValueError("a solved parameter is not polynomial in the others")
-        solution[u] = symbol.ring(value.numerator()) / QQ(value.denominator().constant_coefficient())
-    return solution, []
+        values[u] = symbol.ring(value.numerator()) / QQ(value.denominator().constant_coefficient())
+    left = [field(sum(m[i, c] * x[c] for c in range(len(unknowns))) - rhs[i]) for i in range(len(rhs))]
+    return values, pivots, [symbol.ring(f.numerator()) for f in left if f != 0]
 
 
 def rise(symbol: Symbol, free: list[Any], conditions: list[Any]) -> list[tuple[Any, int]]:

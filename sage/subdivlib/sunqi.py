@@ -109,30 +109,31 @@ def _family_at(symbol: Symbol, j: int) -> dict[int, Any]:
 
 # ------------------------------------------------------------------------------------ kinds
 
-def solved_row(base: Base, order: int, target: int) -> tuple[Symbol, list[str], list[Any], dict | None, list]:
-    """``S = a(z) b(z)`` with ``b`` the perturbation of ``order``, and the solution of its reproduction
-    conditions of degree ``target`` for ``alpha_1..alpha_(target-1)/2``: ``(S, names, unknowns,
-    solution or None, obstruction)``."""
+def solved_row(base: Base, order: int, target: int) -> tuple[Symbol, list[str], list[Any], dict, list[int], list]:
+    """``S = a(z) b(z)`` with ``b`` the perturbation of ``order``, and its reproduction conditions of
+    degree ``target`` for ``alpha_1..alpha_(target-1)/2`` solved (``solve_primal``): ``(S, names,
+    unknowns, values, pivots, obstruction)``, solvable exactly when the obstruction is empty."""
     alphas = [f"alpha{k}" for k in range(1, order + 1)]
     a, names = base.symbol(alphas)
     R = a.ring
     S = a.times(perturbation(R, order))
     count = min((target - 1) // 2, order)
     unknowns = [R(f"alpha{k}") for k in range(1, count + 1)]
-    solution, obstruction = solve_primal(S, unknowns, target)
-    return S, names, unknowns, solution, obstruction
+    values, pivots, obstruction = solve_primal(S, unknowns, target)
+    return S, names, unknowns, values, pivots, obstruction
 
 
 def row_data(base: Base, order: int, target: int) -> dict:
     """Solve the reproduction conditions of degree ``target`` and analyse the resulting ``S``."""
-    S, names, unknowns, solution, obstruction = solved_row(base, order, target)
+    S, names, unknowns, solution, pivots, obstruction = solved_row(base, order, target)
     R = S.ring
     data: dict[str, Any] = {"vars": names, "perturbation": order, "target": target,
-                            "unknowns": [str(u) for u in unknowns], "solvable": solution is not None,
-                            "obstruction": [sparse(p, names) for p in obstruction]}
-    if solution is None:
+                            "unknowns": [str(u) for u in unknowns], "solvable": not obstruction,
+                            "pivots": pivots, "obstruction": [sparse(p, names) for p in obstruction],
+                            "alphas": {str(u): sparse(v, names)
+                                       for u, v in sorted(solution.items(), key=lambda kv: str(kv[0]))}}
+    if obstruction:
         return data
-    data["alphas"] = {str(u): sparse(v, names) for u, v in sorted(solution.items(), key=lambda kv: str(kv[0]))}
     T = S.substitute(solution)
     derivatives = T.derivatives(2)
     data["S1"] = sparse(derivatives[0], names)
@@ -285,8 +286,8 @@ def row_slices(question: Question, base: Base) -> tuple[list[str], list[tuple[in
     """The free parameters of a row and its axis slices ``(j, parameter, fixed, scheme)``: one free
     parameter, the others 0; for the family, each of ``family_members(target)``."""
     order, target = int(question.options["perturbation"]), int(question.options["target"])
-    S, names, unknowns, solution, _ = solved_row(base, order, target)
-    if solution is None:
+    S, names, unknowns, solution, _, obstruction = solved_row(base, order, target)
+    if obstruction:
         raise DefinitionError(f"claim {question.id}: the row's reproduction conditions have no solution")
     T = S.substitute(solution)
     R = T.ring

@@ -1,2 +1,43 @@
 """One module per family of claim kinds: each re-verifies a certificate from the scheme's own
-definition (``verify``) and compares the derived value with the published one (``compare``)."""
+definition and compares the derived value with the published one. A module registers its compare
+functions itself (``@kind("name")``); ``registry()`` imports every module of the package, so a new
+kind is one new function in one module, with no table elsewhere to keep in step."""
+from __future__ import annotations
+
+import importlib
+import pkgutil
+from typing import Any, Callable
+
+Compare = Callable[..., Any]  # (claim, scheme or {key: scheme}, certificate) -> Outcome
+COMPARE: dict[str, Compare] = {}
+#: kinds whose certificate names, per instance, other claims (by these keys, each key the kind of the
+#: claim named) whose certificates the checker reads and passes on as ``referenced``
+REFERENCES: dict[str, tuple[str, ...]] = {}
+
+#: the smoothness family's kinds, registered here until their modules carry ``@kind`` (module, function)
+_PENDING = {"eigenvalues": ("spectrum", "compare"), "special_eigenvalues": ("spectrum", "compare_special"),
+            "criterion": ("criterion", "compare"), "special_criterion": ("criterion", "compare_special"),
+            "continuity": ("smoothness", "compare"), "special_continuity": ("point_smoothness", "compare"),
+            "row_continuity": ("row_smoothness", "compare")}
+
+
+def kind(name: str, references: tuple[str, ...] = ()) -> Callable[[Compare], Compare]:
+    """Register ``function`` as the check of claims of kind ``name``."""
+    def register(function: Compare) -> Compare:
+        if name in COMPARE:
+            raise RuntimeError(f"claim kind {name!r} is registered twice")
+        COMPARE[name] = function
+        if references:
+            REFERENCES[name] = references
+        return function
+    return register
+
+
+def registry() -> dict[str, Compare]:
+    """Every registered kind (importing each module of the package registers its kinds)."""
+    for module in pkgutil.iter_modules(__path__):
+        importlib.import_module(f"{__name__}.{module.name}")
+    for name, (module, function) in _PENDING.items():
+        if name not in COMPARE:
+            COMPARE[name] = getattr(importlib.import_module(f"{__name__}.{module}"), function)
+    return COMPARE

@@ -22,7 +22,7 @@ import sympy
 from .. import exact
 from ..outcome import Outcome, published_rational, require, show
 from ..transcription import Claim, SchemeEntry, TranscriptionError, expression
-from . import point_smoothness, precision, reach
+from . import kind, point_smoothness, precision, reach
 from .structure import index0, verify_mask, width
 
 X = sympy.Symbol("x")
@@ -64,6 +64,7 @@ def published_coefficients(claim: Claim, n: int) -> list[sympy.Rational]:
     return coeffs
 
 
+@kind("bspline")
 def compare_bspline(claim: Claim, scheme: SchemeEntry | None, certificate: dict) -> Outcome:
     """``confirmed`` for one degree (Chaikin's scheme), ``supported`` for a statement about every
     degree checked on the listed ones; ``erratum`` when a published symbol differs."""
@@ -95,6 +96,7 @@ def stencil_sums(scheme: SchemeEntry) -> list[sympy.Expr]:
     return [sympy.expand(sum(c.as_expr() for i, c in scheme.mask.items() if (i - low) % a == l)) for l in range(a)]
 
 
+@kind("stencil_sums")
 def compare_stencil_sums(claim: Claim, schemes: dict[str, SchemeEntry], certificate: dict) -> Outcome:
     entries = {e["scheme"]: e for e in certificate["schemes"]}
     require(sorted(entries) == sorted(schemes), "the certificate does not cover the listed schemes")
@@ -115,6 +117,7 @@ def compare_stencil_sums(claim: Claim, schemes: dict[str, SchemeEntry], certific
     return Outcome(verdict, str(published).lower(), str(derived).lower(), None, None, note, extra)
 
 
+@kind("tradeoff", references=("precision", "max_continuity", "special_continuity"))
 def compare_tradeoff(claim: Claim, schemes: dict[str, SchemeEntry], certificate: dict) -> Outcome:
     keys = ("scheme", "precision", "max_continuity", "special_continuity")
     named = [{key: str(i.get(key)) for key in keys} for i in claim.options["instances"]]
@@ -147,6 +150,7 @@ def compare_tradeoff(claim: Claim, schemes: dict[str, SchemeEntry], certificate:
     return Outcome("erratum", published, derived, None, None, note)
 
 
+@kind("column_indexing")
 def compare_column_indexing(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome:
     """Huang 1.1: the columns of the subdivision matrix are the mask shifted by ``a`` rows,
     ``M_{ak+i,k} = m_i`` (``m`` from index 0; ``P^{j+1}_n = sum_k M_{n,k} P^j_k``, so ``M_{n,k} =

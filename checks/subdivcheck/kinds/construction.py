@@ -12,25 +12,16 @@ from __future__ import annotations
 import sympy
 
 from .. import exact
+from ..algebra import sigma, sparse
 from ..outcome import Outcome, decide, require, show
 from ..transcription import Claim, SchemeEntry, TranscriptionError, expression
-from .factorization import sigma
+from . import kind
 
 Z = sympy.Symbol("z")
 
 
-def decode(data: dict) -> sympy.Expr:
-    """``{"vars": [...], "terms": [[exponents, "c"], ...]}`` as a sympy expression."""
-    try:
-        gens = [sympy.Symbol(v) for v in data["vars"]]
-        return sympy.Add(*[exact.q(c) * sympy.prod([g**e for g, e in zip(gens, exps)])
-                           for exps, c in data["terms"]])
-    except (KeyError, TypeError, ValueError) as error:
-        raise exact.CertificateError(f"malformed polynomial {data!r}: {error}") from None
-
-
 def same(values: list[sympy.Expr], encoded: list[dict]) -> bool:
-    return len(values) == len(encoded) and all(sympy.expand(v - decode(e)) == 0 for v, e in zip(values, encoded))
+    return len(values) == len(encoded) and all(sympy.expand(v - sparse(e)) == 0 for v, e in zip(values, encoded))
 
 
 def recurrence(sequence: list[sympy.Expr], arity: int) -> tuple[list[sympy.Expr], list[sympy.Expr]]:
@@ -180,6 +171,7 @@ def _step_of(r: dict, unknown: str) -> int:
     return r["eliminate"].index(unknown)
 
 
+@kind("construction")
 def compare(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome:
     r = verify(scheme, certificate)
     a = r["arity"]

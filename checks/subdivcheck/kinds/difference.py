@@ -14,15 +14,16 @@ import flint
 import sympy
 
 from .. import exact
+from ..algebra import symbol
+from ..difference import divide, transition_matrices
 from ..exact import CertificateError
-from ..local import huang_orders, window
+from ..local import at, entries, huang_orders, is_invariant, polys, verify_charpoly, window
 from ..outcome import Outcome, decide, require, show
-from ..transcription import Claim, SchemeEntry, TranscriptionError, expression
-from .formula import formula
-from .factorization import analyse, sigma
+from ..transcription import Claim, SchemeEntry, TranscriptionError, expression, formula
+from .factorization import analyse
 from .precision import degree as reproduction_degree
-from . import structure
-from .structure import symbol, width
+from . import kind, structure
+from .structure import width
 
 X, Z = sympy.Symbol("x"), sympy.Symbol("z")
 
@@ -43,33 +44,14 @@ def d_mask(scheme: SchemeEntry, k: int, value: sympy.Rational | None = None) -> 
 def _d_mask(scheme: SchemeEntry, k: int, value: sympy.Rational | None) -> dict[int, sympy.Expr]:
     t = sympy.Symbol(scheme.parameter)
     m = symbol(scheme) if value is None else sympy.expand(symbol(scheme).subs(t, value))
-    low = min(int(term.as_coeff_exponent(Z)[1]) for term in sympy.Add.make_args(m))
-    p = sympy.Poly(sympy.expand(m * Z**(-low)), Z, domain=sympy.QQ[t])
-    quotient, remainder = p.div(sympy.Poly(sigma(scheme.arity)**(k + 1), Z, domain=sympy.QQ[t]))
-    require(remainder.is_zero, f"sigma^{k + 1} does not divide the symbol")
-    shift = (scheme.arity - 1) * (k + 1) + low
-    terms = sympy.Poly(quotient.as_expr(), Z).terms() if not quotient.is_zero else []
-    return {shift + e: sympy.expand(scheme.arity**k * c) for (e,), c in terms if sympy.expand(c) != 0}
+    quotient, exact_division = divide(m, scheme.arity, scheme.parameter, k + 1)
+    require(exact_division, f"sigma^{k + 1} does not divide the symbol")
+    shift = (scheme.arity - 1) * (k + 1)
+    return {shift + n: sympy.expand(scheme.arity**k * c.as_expr()) for n, c in quotient.items()}
 
 
 def laurent_of(mask: dict[int, sympy.Expr]) -> sympy.Expr:
     return sympy.expand(sum(c * Z**n for n, c in mask.items()))
-
-
-def is_invariant(mask: dict[int, sympy.Expr], arity: int, offsets2: list[int]) -> bool:
-    """Every fine point of the window depends only on coarse points of the window."""
-    inside = set(offsets2)
-    for j2 in offsets2:
-        for n in mask:
-            i2, rest = divmod(j2 - 2 * n, arity)
-            if rest == 0 and (i2 - j2) % 2 == 0 and i2 not in inside:
-                return False
-    return True
-
-
-def entries(mask: dict[int, sympy.Expr], arity: int, offsets2: list[int]) -> list[list[sympy.Expr]]:
-    return [[mask.get((j2 - arity * i2) // 2, sympy.Integer(0)) if (j2 - arity * i2) % 2 == 0
-             else sympy.Integer(0) for i2 in offsets2] for j2 in offsets2]
 
 
 def same_entries(rows: list[list[sympy.Expr]], encoded: dict, t: sympy.Symbol) -> bool:
@@ -87,38 +69,16 @@ def difference_operator(n: int, order: int) -> sympy.Matrix:
     return rows
 
 
-def _degree(rows: list[list[sympy.Expr]], t: sympy.Symbol) -> int:
-    return max((sympy.Poly(e, t).degree() for row in rows for e in row if e != 0), default=0)
-
-
-def _at(rows: list[list[sympy.Expr]], t: sympy.Symbol, value: int) -> flint.fmpq_mat:
-    n, m = len(rows), len(rows[0]) if rows else 0
-    return flint.fmpq_mat(n, m, [exact.fq(sympy.Rational(e.subs(t, value)) if e != 0 else 0)
-                                 for row in rows for e in row])
-
-
-def intertwines(m_rows: list[list[sympy.Expr]], d_rows: list[list[sympy.Expr]], arity: int, k: int,
-                t: sympy.Symbol) -> bool:
+def intertwines(m_rows: list[list[sympy.Poly]], d_rows: list[list[sympy.Poly]], arity: int, k: int) -> bool:
     """``Delta Mbar == a^-k Dbar Delta`` exactly: both sides have entries of degree ``<= D`` in the
     parameter, so equality at ``D + 1`` values is equality."""
     n = len(m_rows)
     delta = flint.fmpq_mat([[int(e) for e in row] for row in difference_operator(n, k + 1).tolist()])
-    bound = max(_degree(m_rows, t), _degree(d_rows, t))
+    bound = max((e.degree() for rows in (m_rows, d_rows) for row in rows for e in row if not e.is_zero), default=0)
     for value in range(bound + 1):
-        if delta * _at(m_rows, t, value) != flint.fmpq(1, arity**k) * _at(d_rows, t, value) * delta:
+        if delta * at(m_rows, value) != flint.fmpq(1, arity**k) * at(d_rows, value) * delta:
             return False
     return True
-
-
-def check_charpoly(rows: list[list[sympy.Expr]], charpoly: sympy.Poly, t: sympy.Symbol) -> None:
-    """``charpoly(x, t) == det(x I - M(t))``: exact charpolys at ``n D + 1`` parameter values."""
-    n = len(rows)
-    require(charpoly.degree(X) == n, "characteristic polynomial of the wrong degree")
-    bound = n * _degree(rows, t)
-    for value in range(bound + 1):
-        claimed = exact.flint_poly(sympy.Poly(charpoly.eval(t, value) if t in charpoly.gens else charpoly, X))
-        require(claimed == _at(rows, t, value).charpoly(),
-                f"characteristic polynomial differs from det(xI - M) at {t} = {value}")
 
 
 def spectral_identity(chi_m: sympy.Poly, chi_d: sympy.Poly, order_d: int, arity: int, k: int) -> bool:
@@ -153,9 +113,9 @@ def _check_levels(scheme: SchemeEntry, listed: list[dict], k_max: int, value: sy
         require(entry["offsets2"] == offsets2 and entry["mark"] == ("vertex" if n % 2 else "midpoint"),
                 "window or mark point of a local matrix")
         require(is_invariant(mask, a, offsets2), f"the window of order {n} is not invariant")
-        m_rows = entries(mask, a, offsets2)
+        m_rows = entries(mask, a, offsets2, sympy.Integer(0))
         chi_m = sympy.Poly(exact.poly(entry["charpoly"]).as_expr(), X, t, domain=sympy.QQ)
-        check_charpoly(m_rows, chi_m, t)
+        verify_charpoly(polys(m_rows, t), chi_m)
         relations = entry["relations"]
         require([r["k"] for r in relations] == list(range(k_max + 1)), "one relation for each k")
         for r in relations:
@@ -166,11 +126,11 @@ def _check_levels(scheme: SchemeEntry, listed: list[dict], k_max: int, value: sy
             require(r["d_offsets2"] == d_offsets2, f"the window of D_{k} is not the first N-k-1 offsets")
             invariant = is_invariant(d, a, d_offsets2)
             require(invariant == r["d_invariant"], f"invariance of the window of D_{k}")
-            d_rows = entries(d, a, d_offsets2)
+            d_rows = entries(d, a, d_offsets2, sympy.Integer(0))
             require(same_entries(d_rows, r["d_matrix"], t), f"an entry of D_{k} differs from d_(j - a j')")
             chi_d = sympy.Poly(exact.poly(r["d_charpoly"]).as_expr(), X, t, domain=sympy.QQ)
-            check_charpoly(d_rows, chi_d, t)
-            links = intertwines(m_rows, d_rows, a, k, t)
+            verify_charpoly(polys(d_rows, t), chi_d)
+            links = intertwines(polys(m_rows, t), polys(d_rows, t), a, k)
             require(links == r["intertwines"], f"Delta M = a^-k D_{k} Delta: decision differs")
             identity = spectral_identity(chi_m, chi_d, len(d_offsets2), a, k)
             require(identity == r["identity"], f"the spectral identity for k = {k}: decision differs")
@@ -191,6 +151,7 @@ def verify_spectrum(scheme: SchemeEntry, certificate: dict) -> list[dict]:
     return results
 
 
+@kind("difference_spectrum")
 def compare_spectrum(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome:
     results = verify_spectrum(scheme, certificate)
     raw = claim.published["orders"]
@@ -235,15 +196,6 @@ def compare_spectrum(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Ou
 
 # ------------------------------------------------------------------------------ Remark 1 (Romani)
 
-def transition(mask: dict[int, sympy.Expr], arity: int) -> tuple[list[int], list[list[list[sympy.Expr]]]]:
-    lo, hi = min(mask), max(mask)
-    p = lo // (arity - 1)
-    r = max(-(-hi // (arity - 1)) - 1, p)
-    indices = range(p, r + 1)
-    return [p, r], [[[mask.get(arity * i - j + e, sympy.Integer(0)) for j in indices] for i in indices]
-                    for e in range(arity)]
-
-
 def verify_romani(scheme: SchemeEntry, certificate: dict) -> list[dict]:
     a, t = scheme.arity, sympy.Symbol(scheme.parameter)
     generic, _ = analyse(scheme)
@@ -263,7 +215,8 @@ def verify_romani(scheme: SchemeEntry, certificate: dict) -> list[dict]:
         ratio = sympy.cancel(claimed_h / claimed_r)
         transitions = {}
         for name, mask in (("huang", huang), ("romani", romani)):
-            span, matrices = transition(mask, a)
+            span, matrices = transition_matrices(mask, a, sympy.Integer(0))
+            span = list(span)
             entry = level[f"{name}_transition"]
             require(entry["range"] == span, f"index range of the transition matrices of {name}'s d_{k}")
             require(len(entry["matrices"]) == a and all(same_entries(m, c, t) for m, c in zip(matrices, entry["matrices"])),
@@ -281,12 +234,14 @@ def verify_romani(scheme: SchemeEntry, certificate: dict) -> list[dict]:
             inv_h, inv_r, inv_mixed = is_invariant(huang, a, w_h), is_invariant(romani, a, w_r), is_invariant(romani, a, w_h)
             require([inv_h, inv_r, inv_mixed] == [entry["huang_invariant"], entry["romani_invariant"],
                                                   entry["mixed_invariant"]], "window invariance decisions differ")
-            rows_h, rows_r, rows_mixed = entries(huang, a, w_h), entries(romani, a, w_r), entries(romani, a, w_h)
+            zero = sympy.Integer(0)
+            rows_h, rows_r, rows_mixed = (entries(huang, a, w_h, zero), entries(romani, a, w_r, zero),
+                                          entries(romani, a, w_h, zero))
             require(same_entries(rows_h, entry["huang_matrix"], t) and same_entries(rows_r, entry["romani_matrix"], t),
                     "an entry of D_k differs")
             chi_r, chi_mixed = exact.poly(entry["romani_charpoly"]), exact.poly(entry["mixed_charpoly"])
-            check_charpoly(rows_r, sympy.Poly(chi_r.as_expr(), X, t, domain=sympy.QQ), t)
-            check_charpoly(rows_mixed, sympy.Poly(chi_mixed.as_expr(), X, t, domain=sympy.QQ), t)
+            verify_charpoly(polys(rows_r, t), sympy.Poly(chi_r.as_expr(), X, t, domain=sympy.QQ))
+            verify_charpoly(polys(rows_mixed, t), sympy.Poly(chi_mixed.as_expr(), X, t, domain=sympy.QQ))
             same_matrix = all(sympy.expand(x - y) == 0 for rh, rr in zip(rows_h, rows_r) for x, y in zip(rh, rr))
             mixed_same = inv_mixed and sympy.expand(chi_mixed.as_expr() - chi_r.as_expr()) == 0
             results.append({"k": k, "mark": entry["mark"], "order": n, "ratio": ratio, "windows": (w_h, w_r),
@@ -296,6 +251,7 @@ def verify_romani(scheme: SchemeEntry, certificate: dict) -> list[dict]:
     return results
 
 
+@kind("romani")
 def compare_romani(claim: Claim, schemes: dict[str, SchemeEntry], certificate: dict) -> Outcome:
     """Remark 1 on every listed scheme. Romani's ``d_k`` (without ``z^(a-1)``) is Huang's shifted by
     ``z^(-(a-1)(k+1))``: the same scheme up to an index translation. Whether that is an error depends on
@@ -346,6 +302,7 @@ def compare_romani(claim: Claim, schemes: dict[str, SchemeEntry], certificate: d
 
 # ---------------------------------------------------------------------- mark points and rule sets
 
+@kind("windows")
 def compare_windows(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome:
     a = scheme.arity
     orders = huang_orders(width(scheme), a)
@@ -376,6 +333,7 @@ def compare_windows(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Out
                   f"The orders are {orders}; {text}.")
 
 
+@kind("rules")
 def compare_rules(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome:
     """The printed left-hand sides (residues) against a rule set defining every fine point once."""
     a = scheme.arity

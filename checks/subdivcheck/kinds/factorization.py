@@ -8,9 +8,10 @@ from dataclasses import dataclass
 import sympy
 
 from .. import exact
+from ..algebra import sigma, symbol
 from ..outcome import Outcome, decide, published_expr, published_rational, require
 from ..transcription import Claim, SchemeEntry
-from .structure import symbol
+from . import kind
 
 Z = sympy.Symbol("z")
 
@@ -19,10 +20,6 @@ Z = sympy.Symbol("z")
 class Extraction:
     k: int
     d: sympy.Expr  # d_k(z), a Laurent polynomial in z over QQ[param]
-
-
-def sigma(arity: int) -> sympy.Expr:
-    return sum(Z**i for i in range(arity))
 
 
 def extract(symbol_expr: sympy.Expr, arity: int, parameter: str) -> tuple[Extraction, sympy.Poly]:
@@ -87,6 +84,7 @@ def verify(scheme: SchemeEntry, certificate: dict) -> tuple[Extraction, dict[sym
     return generic, special
 
 
+@kind("factorization")
 def compare(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome:
     generic, special = verify(scheme, certificate)
     at = claim.published.get("at")

@@ -21,10 +21,10 @@ from fractions import Fraction
 import flint
 
 from ..difference import difference, not_stable, word_product
-from ..exact import Algebraic, fq, q
+from ..exact import Algebraic, fq, q, sign
 from ..outcome import Outcome, require
 from ..transcription import Claim, SchemeEntry
-from . import criterion, smoothness, structure
+from . import criterion, kind, smoothness, structure
 
 
 def _instances(claim: Claim, entries: list[dict], keys: tuple[str, ...]) -> None:
@@ -58,6 +58,7 @@ def verify_witness(scheme: SchemeEntry, level: int, witness: dict) -> str:
             f"so the JSR is >= 1 and the scheme is not C^{level}")
 
 
+@kind("sufficiency")
 def compare_sufficiency(claim: Claim, schemes: dict[str, SchemeEntry], certificate: dict) -> Outcome:
     entries = certificate["instances"]
     _instances(claim, entries, ("scheme", "level"))
@@ -85,19 +86,15 @@ def compare_sufficiency(claim: Claim, schemes: dict[str, SchemeEntry], certifica
     return Outcome("open", "holds" if published else "fails", "undecided", None, None, note)
 
 
-def _sign(value: flint.fmpq) -> int:
-    return (value > 0) - (value < 0)
-
-
 def difference_sign(number: Algebraic, r: Fraction) -> int:
     """The sign of ``number - r``, exactly (an irreducible polynomial of degree >= 2 has no rational
     root, and ``number`` is the only root in its isolating interval)."""
     rf = fq(q(str(r)))
     if number.rational is not None:
-        return _sign(number.rational - rf)
+        return sign(number.rational - rf)
     if rf <= number.lo or rf >= number.hi:
         return 1 if rf <= number.lo else -1
-    return 1 if _sign(number.poly(rf)) == _sign(number.poly(number.lo)) else -1
+    return 1 if sign(number.poly(rf)) == sign(number.poly(number.lo)) else -1
 
 
 def inside(components: list, lo: Fraction, hi: Fraction) -> bool:
@@ -111,6 +108,7 @@ def inside(components: list, lo: Fraction, hi: Fraction) -> bool:
     return False
 
 
+@kind("necessity", references=("criterion", "continuity"))
 def compare_necessity(claim: Claim, schemes: dict[str, SchemeEntry], certificate: dict) -> Outcome:
     entries = certificate["instances"]
     _instances(claim, entries, ("scheme", "level", "criterion", "continuity"))

@@ -12,9 +12,8 @@ import sympy
 from .. import exact
 from ..local import at
 from ..outcome import Outcome, decide, prose, require, show
-from ..transcription import Claim, SchemeEntry, TranscriptionError, expression
-from .formula import formula
-from . import criterion
+from ..transcription import Claim, SchemeEntry, TranscriptionError, expression, formula
+from . import criterion, kind
 from .factorization import analyse
 from .structure import rebuild
 
@@ -27,6 +26,7 @@ def _set_from_certificate(scheme: SchemeEntry, body: dict, radius: sympy.Rationa
 
 # ------------------------------------------------------------------- Step 4 as printed (Section 2.1)
 
+@kind("step4")
 def compare_step4(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome:
     a, level = scheme.arity, int(claim.options["level"])
     generic, _ = analyse(scheme)
@@ -64,11 +64,10 @@ def compare_step4(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outco
 
 def positive_root_count(p: flint.fmpq_poly) -> int:
     """Distinct real roots in ``(0, oo)`` (Sturm, with Cauchy's bound)."""
-    coeffs = p.coeffs()
-    bound = 1 + max(abs(c) for c in coeffs[:-1]) / abs(coeffs[-1])
-    return exact.sturm_count(p, flint.fmpq(0), bound + 1)
+    return exact.sturm_count(p, flint.fmpq(0), exact.cauchy_bound(p) + 1)
 
 
+@kind("criterion_endpoint")
 def compare_endpoint(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome:
     level = int(claim.options["level"])
     require(certificate["level"] == level, "level differs")
@@ -102,6 +101,7 @@ def compare_endpoint(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Ou
 
 # ------------------------------------------------------------------ Section 4: highest level reached
 
+@kind("max_level")
 def compare_max_level(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome:
     a = scheme.arity
     generic, special = analyse(scheme)

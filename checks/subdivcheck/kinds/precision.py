@@ -7,40 +7,35 @@ from dataclasses import replace
 import sympy
 
 from .. import exact
+from ..algebra import refinement_degree
 from ..outcome import Outcome, decide, published_rational, require
 from ..transcription import Claim, SchemeEntry
-
-LIMIT = 40
-
-
-def defects(mask: dict[int, sympy.Expr], arity: int, exponent: int) -> list[sympy.Expr]:
-    return [sympy.expand(sum(c * sympy.Integer((r - n) // arity) ** exponent
-                             for n, c in mask.items() if (r - n) % arity == 0)
-                         - sympy.Rational(r, arity) ** exponent) for r in range(arity)]
+from . import kind
 
 
 def degree(mask: dict[int, sympy.Expr], arity: int) -> int:
-    for e in range(LIMIT + 1):
-        if any(d != 0 for d in defects(mask, arity, e)):
-            return e - 1
-    raise exact.CertificateError("reproduces every degree up to the limit")
+    """The degree of polynomial reproduction (primal) of a mask."""
+    return refinement_degree(mask, arity)[0]
 
 
 def verify(scheme: SchemeEntry, certificate: dict) -> tuple[int, dict[sympy.Rational, int]]:
     t = sympy.Symbol(scheme.parameter)
     mask = {n: c.as_expr() for n, c in scheme.mask.items()}
-    generic = degree(mask, scheme.arity)
+    generic, defects = refinement_degree(mask, scheme.arity)
     require(certificate["generic_degree"] == generic, "generic degree of reproduction differs")
     common = sympy.Integer(0)
-    for d in defects(mask, scheme.arity, generic + 1):
+    for d in defects:
         common = sympy.gcd(common, d)
-    values = sorted(set(sympy.Poly(common, t).real_roots())) if common.free_symbols else []
-    special = {v: degree({n: c.subs(t, v) for n, c in mask.items()}, scheme.arity) for v in values}
-    require({exact.q(e["value"]): e["degree"] for e in certificate["special"]} == special,
-            "special values of reproduction differ")
+    listed = {exact.q(e["value"]): e["degree"] for e in certificate["special"]}
+    values = [exact.fq(v) for v in listed]
+    require(exact.are_real_roots(exact.flint_poly(sympy.Poly(common, t)), values) if common.free_symbols
+            else not listed, "special values of reproduction differ")
+    special = {v: degree({n: c.subs(t, v) for n, c in mask.items()}, scheme.arity) for v in sorted(listed)}
+    require(listed == special, "special values of reproduction differ")
     return generic, special
 
 
+@kind("precision")
 def compare(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome:
     generic, special = verify(scheme, certificate)
     at = claim.published.get("at")

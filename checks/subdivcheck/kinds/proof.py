@@ -14,9 +14,10 @@ from __future__ import annotations
 
 import sympy
 
+from ..algebra import sparse
 from ..outcome import Outcome, decide_text, prose, require, show
 from ..transcription import Claim, SchemeEntry, TranscriptionError, expression
-from .symbol import sparse
+from . import kind
 
 VARIABLES = ["alpha1", "alpha2", "alpha3", "M2", "M4", "T2", "T4", "A5", "A4", "A3", "A2", "A1", "A0"]
 G = {n: sympy.Symbol(n) for n in VARIABLES}
@@ -137,6 +138,7 @@ def polynomial(text: str, case: str, where: str) -> sympy.Expr:
     return sympy.expand(numerator)
 
 
+@kind("proof")
 def compare(claim: Claim, scheme: SchemeEntry | None, certificate: dict) -> Outcome:
     case, degree, equations = verify(certificate)
     require(case == str(claim.options.get("case")) and degree == int(claim.options.get("degree")),

@@ -10,10 +10,12 @@ from __future__ import annotations
 
 import sympy
 
+from ..algebra import sparse
 from ..expr import ParseError, parse, to_sympy
 from ..outcome import Outcome, decide_text, require, show
 from ..transcription import Claim, SchemeEntry, TranscriptionError, expression
-from .symbol import analyse_row, laurent_low, sparse
+from . import kind
+from .symbol import analyse_row, laurent_low
 
 Z, XI = sympy.Symbol("z"), sympy.Symbol("xi")
 C, S, M, L, J = (sympy.Symbol(n) for n in ("C", "S", "m", "l", "j"))
@@ -56,6 +58,7 @@ def _no_square_root() -> str:
             "so no Laurent polynomial (no finite mask) satisfies it")
 
 
+@kind("pseudo_spline")
 def compare(claim: Claim, scheme: SchemeEntry | None, certificate: dict) -> Outcome:
     mode = str(claim.options.get("mode"))
     require(certificate.get("mode") == mode, "mode differs")

@@ -13,9 +13,10 @@ from dataclasses import replace
 
 from ..outcome import Outcome, require
 from ..transcription import Claim, SchemeEntry
-from . import method, smoothness
+from . import kind, method, smoothness
 
 
+@kind("max_continuity")
 def compare(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome:
     criterion = method.compare_max_level(replace(claim, note=""), scheme, certificate["criterion"])
     top = int(certificate["criterion"]["level"])

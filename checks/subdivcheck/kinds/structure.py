@@ -4,15 +4,11 @@ from __future__ import annotations
 import sympy
 
 from .. import exact
-from ..local import build, huang_orders
+from ..algebra import symbol
+from ..local import build, huang_orders, window
 from ..outcome import Outcome, decide, published_rational, require
 from ..transcription import Claim, SchemeEntry, TranscriptionError, expression
-
-
-def symbol(scheme: SchemeEntry) -> sympy.Expr:
-    """``m(z) = sum_n m_n z^n`` (internal, centred convention)."""
-    z = sympy.Symbol("z")
-    return sympy.expand(sum(c.as_expr() * z**n for n, c in scheme.mask.items()))
+from . import kind
 
 
 def verify_mask(certificate: dict, scheme: SchemeEntry) -> None:
@@ -36,6 +32,7 @@ def width(scheme: SchemeEntry) -> int:
     return max(scheme.mask) - min(scheme.mask) + 1
 
 
+@kind("mask")
 def mask(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome:
     require(certificate.get("width") == width(scheme), "width differs from the mask")
     derived = index0(scheme)
@@ -53,6 +50,7 @@ def mask(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome:
                   f"The printed mask differs from the mask of the printed rules{at}.")
 
 
+@kind("width")
 def width_claim(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome:
     require(certificate.get("width") == width(scheme), "width differs from the mask")
     published = [int(claim.published["width"]), int(claim.published.get("arity", scheme.arity))]
@@ -61,6 +59,7 @@ def width_claim(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome
                   "[width, arity] differ.")
 
 
+@kind("local_order")
 def local_order(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome:
     derived = huang_orders(width(scheme), scheme.arity)
     require(certificate.get("orders") == derived, "orders differ from ceil(w/(a-1))")
@@ -78,7 +77,7 @@ def local_matrices(scheme: SchemeEntry, certificate: dict) -> list[list[list[sym
     require([m.get("order") for m in matrices] == orders, "the certificate's matrices are not of orders N (, N-1)")
     rebuilt = []
     for m in matrices:
-        offsets2 = list(range(-(m["order"] - 1), m["order"], 2))
+        offsets2 = window(m["order"])
         require(m.get("offsets2", offsets2) == offsets2, "window is not the symmetric window")
         require(m.get("mark") == ("vertex" if m["order"] % 2 else "midpoint"), "wrong mark point")
         entries = build(scheme.mask, scheme.arity, offsets2, zero)
@@ -92,6 +91,7 @@ def local_matrices(scheme: SchemeEntry, certificate: dict) -> list[list[list[sym
     return rebuilt
 
 
+@kind("local_matrix")
 def local_matrix(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome:
     derived_matrices = local_matrices(scheme, certificate)
     where = claim.published.get("where", {})
@@ -117,5 +117,5 @@ def local_matrix(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcom
 def rebuild(scheme: SchemeEntry) -> list[list[list[sympy.Poly]]]:
     """The local matrices of orders N (, N - 1) built from the mask alone."""
     zero = sympy.Poly(0, sympy.Symbol(scheme.parameter), domain=sympy.QQ)
-    return [build(scheme.mask, scheme.arity, list(range(-(n - 1), n, 2)), zero)
+    return [build(scheme.mask, scheme.arity, window(n), zero)
             for n in huang_orders(width(scheme), scheme.arity)]

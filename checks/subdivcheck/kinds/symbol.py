@@ -13,31 +13,13 @@ from functools import lru_cache
 import sympy
 
 from .. import exact
+from ..algebra import check_solution, refinement_degree, same, sparse
 from ..expr import ParseError, parse, to_sympy
 from ..outcome import Outcome, decide_text, require, show
 from ..transcription import Claim, SchemeEntry, TranscriptionError, expression
+from . import kind
 
 Z = sympy.Symbol("z")
-
-
-# ------------------------------------------------------------------ sparse polynomials
-
-def sparse(data: dict) -> sympy.Expr:
-    """Decode ``{"vars": [...], "terms": [[[e...], "c"], ...]}`` (negative exponents allowed)."""
-    try:
-        gens = [sympy.Symbol(v) for v in data["vars"]]
-        total = sympy.Integer(0)
-        for exponents, c in data["terms"]:
-            if len(exponents) != len(gens):
-                raise ValueError("exponent vector of the wrong length")
-            total += exact.q(c) * sympy.prod([g**int(e) for g, e in zip(gens, exponents)])
-        return sympy.expand(total)
-    except (KeyError, TypeError, ValueError, ParseError) as error:
-        raise exact.CertificateError(f"malformed sparse polynomial {data!r}: {error}") from None
-
-
-def same(a: sympy.Expr, b: sympy.Expr) -> bool:
-    return sympy.expand(a - b) == 0
 
 
 # ------------------------------------------------------------------ schemes
@@ -114,16 +96,10 @@ def laurent_low(p: sympy.Expr) -> int:
 
 
 def refinement(s: sympy.Expr, arity: int, tau: sympy.Expr, limit: int = 16) -> tuple[int, list]:
+    """``refinement_degree`` of the Laurent polynomial ``s`` (as a mask)."""
     coefficients = sympy.Poly(sympy.expand(s * Z**(-laurent_low(s))), Z).all_coeffs()[::-1]
     low = laurent_low(s)
-    mask = {low + i: c for i, c in enumerate(coefficients) if c != 0}
-    for e in range(limit):
-        defects = [sympy.expand(sum(c * sympy.Integer((r - n) // arity)**e for n, c in mask.items()
-                                    if (r - n) % arity == 0) - ((r - tau) / sympy.Integer(arity))**e)
-                   for r in range(arity)]
-        if any(d != 0 for d in defects):
-            return e - 1, defects
-    raise exact.CertificateError("refinement limit reached")
+    return refinement_degree({low + i: c for i, c in enumerate(coefficients) if c != 0}, arity, tau, limit - 1)
 
 
 # ------------------------------------------------------------------ table rows
@@ -142,33 +118,39 @@ def analyse_row(scheme: SchemeEntry, certificate: dict) -> dict:
     return _ROWS[key]
 
 
-def solve_row(scheme: SchemeEntry, order: int, target: int) -> tuple[sympy.Expr, list, list, list[dict]]:
-    """The perturbation ``b`` of ``order``, the unknowns ``alpha_1..alpha_(target-1)/2``, the
-    reproduction conditions ``S(1) = a``, ``S^(n)(1) = 0`` (``n = 1..target``, primal) of
-    ``S = a(z) b(z)`` and sympy's solutions of them."""
+def row_system(scheme: SchemeEntry, order: int, target: int) -> tuple[sympy.Expr, list[sympy.Symbol], list[sympy.Expr]]:
+    """The perturbation ``b`` of ``order``, the unknowns ``alpha_1..alpha_(target-1)/2`` and the
+    reproduction conditions ``S(1) - a``, ``S^(n)(1)`` (``n = 1..target``, primal) of ``S = a(z) b(z)``
+    (Lemma 1), linear in the unknowns."""
     b = perturbation(order)
     unknowns = [sympy.Symbol(f"alpha{k}") for k in range(1, min((target - 1) // 2, order) + 1)]
     eqs = derivatives(scheme, b, target + 1)
     eqs[0] -= scheme.arity
+    return b, unknowns, eqs
+
+
+def solve_row(scheme: SchemeEntry, order: int, target: int) -> tuple[sympy.Expr, list, list, list[dict]]:
+    """``row_system`` and sympy's solutions of it: the one re-solve left, for kinds/row_smoothness.py,
+    whose certificate does not carry the row's solution (the table row's certificate does)."""
+    b, unknowns, eqs = row_system(scheme, order, target)
     return b, unknowns, eqs, sympy.solve(eqs, unknowns, dict=True)
 
 
 def _analyse_row(scheme: SchemeEntry, certificate: dict) -> dict:
     order, target = int(certificate["perturbation"]), int(certificate["target"])
-    b, unknowns, eqs, solution = solve_row(scheme, order, target)
+    b, unknowns, eqs = row_system(scheme, order, target)
     require(certificate["unknowns"] == [str(u) for u in unknowns], "unknowns differ")
+    require(sorted(certificate["alphas"]) == sorted(map(str, unknowns)), "the values of the unknowns differ")
+    solution = {u: sparse(certificate["alphas"][str(u)]) for u in unknowns}
+    residuals = check_solution(eqs, unknowns, solution, certificate["pivots"])
     result = {"order": order, "target": target, "unknowns": unknowns, "b": b}
-    require(certificate["solvable"] == bool(solution), "solvability differs")
-    if not solution:
-        sub = sympy.solve(eqs[:len(unknowns) + 2], unknowns, dict=True) or [{}]
-        left = [sympy.factor(sympy.expand(e.subs(sub[0]))) for e in eqs]
-        result.update(solvable=False, obstruction=[e for e in left if e != 0])
-        claimed = [sympy.factor(sparse(p)) for p in certificate["obstruction"]]
-        require(bool(claimed) and all(c != 0 for c in claimed), "the obstruction is missing")
+    left = [r for r in residuals if r != 0]
+    require(certificate["solvable"] == (not left), "solvability differs")
+    require(len(certificate["obstruction"]) == len(left) and
+            all(same(sparse(c), r) for c, r in zip(certificate["obstruction"], left)), "the obstruction differs")
+    if left:
+        result.update(solvable=False, obstruction=[sympy.factor(r) for r in left])
         return result
-    solution = {u: sympy.expand(v) for u, v in solution[0].items()}
-    for u in unknowns:
-        require(same(sparse(certificate["alphas"][str(u)]), solution[u]), f"{u} differs")
     bs = sympy.expand(b.subs(solution))
     d = derivatives(scheme, bs, 16)
     require(same(sparse(certificate["S1"]), d[0]) and same(sparse(certificate["tau"]), d[1] / scheme.arity),
@@ -206,10 +188,9 @@ def _analyse_row(scheme: SchemeEntry, certificate: dict) -> dict:
         for c in conditions:
             common = sympy.gcd(common, c)
         if common.free_symbols:
-            for value in sympy.Poly(common, free[0]).real_roots():
-                if value.is_Rational:
-                    special = sympy.expand(s.subs(free[0], value))
-                    rises[value] = refinement(special, scheme.arity, sympy.Integer(0))[0]
+            for value in exact.rational_roots(exact.flint_poly(sympy.Poly(common, free[0]))):
+                value = exact.q(str(value))
+                rises[value] = refinement(sympy.expand(s.subs(free[0], value)), scheme.arity, sympy.Integer(0))[0]
     require({exact.q(e["value"]): e["degree"] for e in certificate["rise"]} == rises, "special values differ")
     result.update(symbol=s, generation=m - 1, degree=generic, refinement=dr, symmetric=symmetric,
                   support=(low, -laurent_low(sympy.expand(s.subs(Z, 1 / Z)))), rises=rises, free=free)
@@ -233,6 +214,7 @@ def _published_symbol(claim: Claim, scheme: SchemeEntry, row: dict) -> sympy.Exp
     return value.subs(row["alphas"])  # solved parameters used as abbreviations in the printed cell
 
 
+@kind("table_row")
 def compare_row(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome:
     row = analyse_row(scheme, certificate)
     part = str(claim.options.get("part", "symbol"))
@@ -323,6 +305,7 @@ def compare_row(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome
 
 # ------------------------------------------------------------------ base symbols
 
+@kind("base_symbol")
 def compare_base(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome:
     d = derivatives(scheme, sympy.Integer(1), 6)
     require(all(same(sparse(c), v) for c, v in zip(certificate["derivatives"], d)), "derivatives a^(k)(1) differ")
@@ -360,6 +343,7 @@ def _equation(text: str, symbols: set[str], where: str) -> tuple[sympy.Expr, sym
 
 # ------------------------------------------------------------------ lemmas
 
+@kind("lemma")
 def compare_lemma(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome:
     lemma = str(claim.options.get("lemma"))
     require(certificate.get("lemma") == lemma, "lemma differs")
