@@ -42,6 +42,22 @@ def sigma(arity: int) -> sympy.Expr:
     return sum(Z**i for i in range(arity))
 
 
+def sigma_multiplicity(expr: sympy.Expr, arity: int, parameter: str | None = None) -> tuple[int, sympy.Poly, int]:
+    """How often ``sigma_a`` divides the Laurent polynomial ``expr`` (over ``QQ[parameter]``), with the
+    quotient ``q`` (``expr = z^low sigma_a^mult q``) and ``low``; the caller divides ``q`` once more
+    for the remainder."""
+    domain = sympy.QQ[sympy.Symbol(parameter)] if parameter else sympy.QQ
+    low = min(int(term.as_coeff_exponent(Z)[1]) for term in sympy.Add.make_args(sympy.expand(expr)))
+    p = sympy.Poly(sympy.expand(expr * Z**(-low)), Z, domain=domain)
+    s = sympy.Poly(sigma(arity), Z, domain=domain)
+    multiplicity = 0
+    while True:
+        quotient, remainder = p.div(s)
+        if not remainder.is_zero:
+            return multiplicity, p, low
+        p, multiplicity = quotient, multiplicity + 1
+
+
 def refinement_defects(mask: dict[int, sympy.Expr], arity: int, exponent: int,
                        tau: sympy.Expr = sympy.Integer(0)) -> list[sympy.Expr]:
     """``sum_i m_{r - a i} i^e - ((r - tau)/a)^e`` for ``r = 0..a-1``: all zero exactly when one

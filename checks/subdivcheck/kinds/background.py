@@ -23,7 +23,7 @@ from .. import exact
 from ..outcome import Outcome, published_rational, require, show
 from ..transcription import Claim, SchemeEntry, TranscriptionError, expression
 from . import kind, point_smoothness, precision, reach
-from .structure import index0, verify_mask, width
+from .structure import index0, verify_mask, verify_width
 
 X = sympy.Symbol("x")
 Z = sympy.Symbol("z")
@@ -157,7 +157,7 @@ def compare_column_indexing(claim: Claim, scheme: SchemeEntry, certificate: dict
     m_{n-ak}`` up to the origin of the indices). A published row index ``r(a, k, i)`` is right when
     ``r - ak - i`` is a constant; otherwise two ``i`` share a row, and the formula forces their mask
     entries to be equal."""
-    require(certificate.get("width") == width(scheme), "width differs from the mask")
+    verify_width(certificate, scheme)
     a, k, i = sympy.symbols("a k i")
     row = expression(claim.published["row"], {"a", "k", "i"}, f"{claim.id}: published.row")
     shift = sympy.expand(row - a * k - i)

@@ -8,7 +8,7 @@ from dataclasses import dataclass
 import sympy
 
 from .. import exact
-from ..algebra import sigma, symbol
+from ..algebra import sigma, sigma_multiplicity, symbol
 from ..outcome import Outcome, decide, published_expr, published_rational, require
 from ..transcription import Claim, SchemeEntry
 from . import kind
@@ -24,17 +24,8 @@ class Extraction:
 
 def extract(symbol_expr: sympy.Expr, arity: int, parameter: str) -> tuple[Extraction, sympy.Poly]:
     """Divide by ``sigma_a`` as often as it goes identically; return the remainder of the next try."""
-    t = sympy.Symbol(parameter)
-    low = min(int(term.as_coeff_exponent(Z)[1]) for term in sympy.Add.make_args(sympy.expand(symbol_expr)))
-    domain = sympy.QQ[t]
-    p = sympy.Poly(sympy.expand(symbol_expr * Z**(-low)), Z, domain=domain)
-    s = sympy.Poly(sigma(arity), Z, domain=domain)
-    multiplicity = 0
-    while True:
-        quotient, remainder = p.div(s)
-        if not remainder.is_zero:
-            break
-        p, multiplicity = quotient, multiplicity + 1
+    multiplicity, p, low = sigma_multiplicity(symbol_expr, arity, parameter)
+    remainder = p.rem(sympy.Poly(sigma(arity), Z, domain=p.domain))
     require(multiplicity >= 1, "sigma_a does not divide the symbol (stencils do not sum to 1)")
     k = multiplicity - 1
     d = sympy.expand(sympy.Integer(arity)**k * p.as_expr() * Z**((arity - 1) * (k + 1) + low))
@@ -69,6 +60,9 @@ def verify(scheme: SchemeEntry, certificate: dict) -> tuple[Extraction, dict[sym
     """Re-verify the certified extraction against an independent one."""
     generic, special = analyse(scheme)
     a, m = scheme.arity, symbol(scheme)
+    remainder = extract(m, a, scheme.parameter)[1]
+    require(sympy.expand(exact.poly(certificate["obstruction"]).as_expr() - remainder.as_expr()) == 0,
+            "the obstruction (remainder of d_k modulo sigma_a) differs")
     k, d = certificate["k"], exact.laurent_expr(certificate["d"])
     require(k == generic.k, f"k = {k} is not the number of factors that can be extracted ({generic.k})")
     require(sympy.expand(a**k * Z**((a - 1) * (k + 1)) * m - sigma(a)**(k + 1) * d) == 0,

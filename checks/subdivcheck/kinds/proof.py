@@ -108,6 +108,7 @@ def in_radical(polys: list[sympy.Expr], p: sympy.Expr) -> bool:
 
 def verify(certificate: dict) -> tuple[str, int, list[sympy.Expr]]:
     case, degree = str(certificate["case"]), int(certificate["degree"])
+    require(certificate.get("arity") == 2, "arity differs (Theorems 1 and 2: binary schemes)")
     require(certificate["variables"] == VARIABLES, "variables differ")
     equations = system(case, degree)
     require(len(certificate["system"]) == len(equations) and
@@ -120,6 +121,10 @@ def verify(certificate: dict) -> tuple[str, int, list[sympy.Expr]]:
         theirs = sorted((sparse(c) for c in listed), key=str)
         require(len(mine) == len(theirs) and all(sympy.expand(a - b) == 0 for a, b in zip(mine, theirs)),
                 f"the Groebner basis of the first {n + 1} equations differs")
+    on_a = {G[f"A{k}"] for k in range(6)}
+    conditions = sorted((sparse(c) for c in certificate["conditions_on_a"]), key=str)
+    require(conditions == sorted((g for g in basis(equations) if g.free_symbols <= on_a), key=str),
+            "the conditions on a (the basis elements in A0..A5 alone) differ")
     return case, degree, equations
 
 

@@ -62,6 +62,7 @@ def _no_square_root() -> str:
 def compare(claim: Claim, scheme: SchemeEntry | None, certificate: dict) -> Outcome:
     mode = str(claim.options.get("mode"))
     require(certificate.get("mode") == mode, "mode differs")
+    require(scheme is not None or certificate.get("arity") == 2, "arity differs (Definition 2: binary schemes)")
     where = f"{claim.id}: published"
     if mode == "substitution":
         checks, derived = [], {}

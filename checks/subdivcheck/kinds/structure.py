@@ -32,9 +32,17 @@ def width(scheme: SchemeEntry) -> int:
     return max(scheme.mask) - min(scheme.mask) + 1
 
 
+def verify_width(certificate: dict, scheme: SchemeEntry) -> None:
+    """The certificate's ``width`` (and ``support``, the first and last index of the mask, where
+    given) are those of the mask."""
+    require(certificate.get("width") == width(scheme), "width differs from the mask")
+    require("support" not in certificate or certificate["support"] == [min(scheme.mask), max(scheme.mask)],
+            "support differs from the mask")
+
+
 @kind("mask")
 def mask(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome:
-    require(certificate.get("width") == width(scheme), "width differs from the mask")
+    verify_width(certificate, scheme)
     derived = index0(scheme)
     at = ""
     if "at" in claim.published:  # a member of the family (e.g. the Dubuc-Deslauriers schemes)
@@ -52,7 +60,7 @@ def mask(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome:
 
 @kind("width")
 def width_claim(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome:
-    require(certificate.get("width") == width(scheme), "width differs from the mask")
+    verify_width(certificate, scheme)
     published = [int(claim.published["width"]), int(claim.published.get("arity", scheme.arity))]
     derived = [width(scheme), scheme.arity]
     return decide(claim, published == derived, published, derived, "[width, arity].",
@@ -61,6 +69,7 @@ def width_claim(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome
 
 @kind("local_order")
 def local_order(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome:
+    verify_width(certificate, scheme)
     derived = huang_orders(width(scheme), scheme.arity)
     require(certificate.get("orders") == derived, "orders differ from ceil(w/(a-1))")
     published = [int(v) for v in claim.published["orders"]]

@@ -13,7 +13,7 @@ from functools import lru_cache
 import sympy
 
 from .. import exact
-from ..algebra import check_solution, refinement_degree, same, sparse
+from ..algebra import check_solution, refinement_degree, same, sigma_multiplicity, sparse
 from ..expr import ParseError, parse, to_sympy
 from ..outcome import Outcome, decide_text, require, show
 from ..transcription import Claim, SchemeEntry, TranscriptionError, expression
@@ -307,18 +307,24 @@ def compare_row(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome
 
 @kind("base_symbol")
 def compare_base(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome:
-    d = derivatives(scheme, sympy.Integer(1), 6)
+    more = derivatives(scheme, sympy.Integer(1), 16)
+    d = more[:6]
     require(all(same(sparse(c), v) for c, v in zip(certificate["derivatives"], d)), "derivatives a^(k)(1) differ")
+    r = next(k - 1 for k in range(1, 16) if more[k] != 0)
+    require(certificate["reproduction"]["order"] == r and len(certificate["reproduction"]["next"]) == 1
+            and same(sparse(certificate["reproduction"]["next"][0]), more[r + 1]), "order of a - 2 at 1 differs")
     if scheme.family:
-        m, _ = multiplicity_at(sympy.Integer(1), -1)
+        m, nxt = multiplicity_at(sympy.Integer(1), -1)
         generation = sympy.Symbol(scheme.family["index"]) * certificate["generation"]["per_index"] + m - 1
         require(certificate["generation"]["per_index"] == 1 and certificate["generation"]["offset"] == m - 1,
                 "generation degree differs")
     else:
         a = base_expr(scheme)
-        m, _ = multiplicity_at(sympy.expand(a * Z**(-laurent_low(a))), -1)
+        m, nxt = multiplicity_at(sympy.expand(a * Z**(-laurent_low(a))), -1)
         require(certificate["generation"]["offset"] == m - 1, "generation degree differs")
         generation = sympy.Integer(m - 1)
+    require(len(certificate["generation"]["next"]) == 1 and same(sparse(certificate["generation"]["next"][0]), nxt),
+            "generation defect differs")
     values = {sympy.Symbol(f"A{k}"): v for k, v in enumerate(d)}
     symbols = {f"A{k}" for k in range(6)} | set(scheme.parameters)
     failed = []
@@ -348,13 +354,8 @@ def compare_lemma(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outco
     lemma = str(claim.options.get("lemma"))
     require(certificate.get("lemma") == lemma, "lemma differs")
     a = base_expr(scheme)
-    low = laurent_low(a)
-    s = sum(Z**i for i in range(scheme.arity))
-    poly = sympy.Poly(sympy.expand(a * Z**(-low)), Z)
-    gen = 0
-    while poly.rem(sympy.Poly(s, Z)).is_zero:
-        poly, gen = poly.quo(sympy.Poly(s, Z)), gen + 1
-    generation = gen - 1
+    require(same(sparse(certificate["symbol"]), a), "the example's symbol differs from the transcription")
+    generation = sigma_multiplicity(a, scheme.arity)[0] - 1
     require(certificate["generation"] == generation, "generation degree differs")
     if lemma == "def1":
         one = a.subs(Z, 1)
