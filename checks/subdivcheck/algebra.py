@@ -1,12 +1,16 @@
 """Symbol algebra below the kinds (docs/DESIGN.md, "Architecture"): the sparse polynomial
-format of the certificates, identity of expressions, and the check of a linear system's solution
-given by a certificate (the checker substitutes and compares; it does not solve).
+format of the certificates, identity of expressions, the symbol of a mask, the extraction of
+``sigma_a`` (Huang's Step 3), refinement of polynomial samples, and the check of a linear system's
+solution given by a certificate (the checker substitutes and compares; it does not solve).
 """
 from __future__ import annotations
 
+from dataclasses import dataclass
+from itertools import combinations
+
 import sympy
 
-from .exact import CertificateError, q
+from .exact import CertificateError, are_real_roots, flint_poly, q, rational_roots
 from .expr import ParseError
 
 Z = sympy.Symbol("z")
@@ -58,6 +62,47 @@ def sigma_multiplicity(expr: sympy.Expr, arity: int, parameter: str | None = Non
         p, multiplicity = quotient, multiplicity + 1
 
 
+@dataclass(frozen=True)
+class Extraction:
+    k: int
+    d: sympy.Expr  # d_k(z), a Laurent polynomial in z over QQ[param]
+
+
+def extract(symbol_expr: sympy.Expr, arity: int, parameter: str) -> tuple[Extraction, sympy.Poly]:
+    """Divide by ``sigma_a`` as often as it goes identically; return the remainder of the next try."""
+    multiplicity, p, low = sigma_multiplicity(symbol_expr, arity, parameter)
+    remainder = p.rem(sympy.Poly(sigma(arity), Z, domain=p.domain))
+    require(multiplicity >= 1, "sigma_a does not divide the symbol (stencils do not sum to 1)")
+    k = multiplicity - 1
+    d = sympy.expand(sympy.Integer(arity)**k * p.as_expr() * Z**((arity - 1) * (k + 1) + low))
+    return Extraction(k, d), remainder
+
+
+def special_values(remainder: sympy.Poly, parameter: str) -> list[sympy.Rational]:
+    """The real parameter values where ``sigma_a`` divides once more (all must be rational here)."""
+    t = sympy.Symbol(parameter)
+    common = sympy.Integer(0)
+    for c in remainder.all_coeffs():
+        common = sympy.gcd(common, c)
+    if not common.free_symbols:
+        return []
+    p = flint_poly(sympy.Poly(common, t))
+    roots = rational_roots(p)
+    require(are_real_roots(p, roots), "irrational special values are not handled")
+    return [q(str(r)) for r in roots]
+
+
+def analyse(scheme: object) -> tuple[Extraction, dict[sympy.Rational, Extraction]]:
+    """The generic extraction and the extraction at each special value (substituted first)."""
+    m = symbol(scheme)
+    generic, remainder = extract(m, scheme.arity, scheme.parameter)
+    t = sympy.Symbol(scheme.parameter)
+    special = {}
+    for value in special_values(remainder, scheme.parameter):
+        special[value] = extract(sympy.expand(m.subs(t, value)), scheme.arity, scheme.parameter)[0]
+    return generic, special
+
+
 def refinement_defects(mask: dict[int, sympy.Expr], arity: int, exponent: int,
                        tau: sympy.Expr = sympy.Integer(0)) -> list[sympy.Expr]:
     """``sum_i m_{r - a i} i^e - ((r - tau)/a)^e`` for ``r = 0..a-1``: all zero exactly when one
@@ -83,20 +128,35 @@ def same(a: sympy.Expr, b: sympy.Expr) -> bool:
     return sympy.expand(a - b) == 0
 
 
+def _dependent(rows: list[list[sympy.Expr]]) -> bool:
+    """The rows (linear forms in the unknowns, coefficients polynomial in the other variables) are
+    linearly dependent: every maximal minor vanishes identically (none when there are more rows than
+    unknowns)."""
+    width = len(rows[0]) if rows else 0
+    return len(rows) > width or all(sympy.expand(sympy.Matrix([[row[c] for c in cols] for row in rows]).det(method="berkowitz")) == 0
+                                    for cols in combinations(range(width), len(rows)))
+
+
 def check_solution(equations: list[sympy.Expr], unknowns: list[sympy.Symbol], values: dict[sympy.Symbol, sympy.Expr],
                    pivots: object) -> list[sympy.Expr]:
     """The residuals ``e(values)`` of a system linear in ``unknowns``, after checking the certificate's
     witness of uniqueness: the ``pivots`` (equation indices, one per unknown) have a coefficient
     matrix ``M`` with ``det M != 0`` (identically in the other variables) and ``values`` solve them.
-    So every solution of the whole system equals ``values``: it is solvable iff all residuals vanish."""
+    So every solution of the whole system equals ``values``: it is solvable iff all residuals vanish.
+    The pivots are canonical (the first independent equations, in order: each equation skipped
+    before the last pivot depends on the pivots before it), so the certificate has one witness."""
     require(isinstance(pivots, list) and len(pivots) == len(unknowns) and len(set(pivots)) == len(pivots)
             and all(isinstance(i, int) and 0 <= i < len(equations) for i in pivots),
             "the pivots are not one equation per unknown")
     polys = [sympy.Poly(e, *unknowns) if unknowns else None for e in equations]
     require(all(p is None or p.total_degree() <= 1 for p in polys), "the equations are not linear in the unknowns")
-    matrix = sympy.Matrix([[polys[i].coeff_monomial(u) for u in unknowns] for i in pivots])
-    require(not unknowns or sympy.expand(matrix.det(method="berkowitz")) != 0,
+    rows = [[p.coeff_monomial(u) for u in unknowns] if p is not None else [] for p in polys]
+    require(not unknowns or not _dependent([rows[i] for i in pivots]),
             "the pivot equations do not determine the unknowns (singular coefficient matrix)")
+    chosen = sorted(pivots)
+    require(pivots == chosen and all(_dependent([rows[i] for i in chosen if i < r] + [rows[r]])
+                                     for r in range(max(chosen, default=-1)) if r not in chosen),
+            "the pivots are not the first independent equations")
     residuals = [sympy.expand(e.subs(values)) for e in equations]
     require(all(residuals[i] == 0 for i in pivots), "the certificate's values do not solve the pivot equations")
     return residuals

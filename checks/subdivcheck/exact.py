@@ -167,8 +167,8 @@ class Algebraic:
 
     def sympy(self) -> sympy.Expr:
         """Its exact value: a rational; for ``x^2 + b x + c`` the root ``(-b +- sqrt(b^2 - 4c)) / 2``,
-        the larger exactly when the interval starts beyond the midpoint ``-b/2`` or between the two
-        roots (``p(lo) < 0``); else ``CRootOf(poly, i)``, ``i`` the number of real roots below the
+        the larger exactly when the interval starts beyond the midpoint ``-b/2`` or between both
+        roots, where ``p(lo) < 0``; else ``CRootOf(poly, i)``, ``i`` the number of real roots below the
         interval (Sturm counting)."""
         if self.rational is not None:
             return q(str(self.rational))

@@ -23,9 +23,10 @@ import sympy
 
 from .exact import CertificateError
 from .expr import ParseError
-from .kinds import REFERENCES, registry, structure
+from .kinds import REFERENCES, registry
 from .outcome import VERDICTS, Outcome
 from .progress import Progress
+from .scheme import verify_mask
 from .transcription import MULTI_SCHEME, NO_CERTIFICATE, ORIGINS, Claim, SchemeEntry, Transcription, TranscriptionError, load
 
 FORMAT = "subdivcheck-certificate/1"
@@ -54,7 +55,7 @@ def load_certificate(path: Path, claim: Claim, scheme: SchemeEntry) -> dict:
         if not isinstance(data, dict) or data.get(key) != value:
             raise CheckError(f"{path}: certificate field {key!r} is not {value!r}")
     if scheme is not None:  # statements about formulas (kinds/proof.py) have no scheme
-        structure.verify_mask(data, scheme)
+        verify_mask(data, scheme)
     return data
 
 

@@ -11,7 +11,7 @@ BAD = {
     "unknown kind": ('kind = "precision"', 'kind = "precisions"', "unknown kind"),
     "malformed mask rule": ('{ residue = 0, offsets = { "0" = "1" } }', '{ residue = 0, offsets = { "0" = "1/" } }', "schemes.four_point.rules[0]"),
     "missing residue class": ('{ residue = 0, offsets = { "0" = "1" } },', '', "residue class"),
-    "bad set": ('published = { set = "(0, 1/4)" }\n\n[[claims]]\nid = "huang2006:remark2.factorization"', 'published = { set = "(0; 1/4)" }\n\n[[claims]]\nid = "huang2006:remark2.factorization"', "huang2006:thm3.2.criterion"),
+    "bad set": ('published = { set = "(0, 1/4)" }\n\n[[claims]]\nid = "huang2006:thm3.2"\n', 'published = { set = "(0; 1/4)" }\n\n[[claims]]\nid = "huang2006:thm3.2"\n', "huang2006:thm3.2.criterion"),
 }
 
 

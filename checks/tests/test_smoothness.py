@@ -194,6 +194,8 @@ CORRUPTIONS.update({
     "row: classes out of order": (P + "table2.row2.continuity",
                                   lambda d: _slice(d)["classes"].reverse()),
     "row: family member relabelled": (P + "table5.row2.continuity", lambda d: d["slices"][1].__setitem__("j", 10)),
+    "row: solved parameter": (P + "table2.row2.continuity",
+                              lambda d: d["alphas"]["alpha1"]["terms"][0].__setitem__(1, "7/2")),
 })
 
 
@@ -221,6 +223,7 @@ CAUGHT_BY = {
     'row: classes out of order': 'the classes must be the levels above, in order',
     'row: family member relabelled': "slice j = 10: the certificate's mask is not the mask of the printed rules",
     'row: free parameters': 'the free parameters differ',
+    'row: solved parameter': "the certificate's values do not solve the pivot equations",
     'row: slice mask': "slice the row: the certificate's mask is not the mask of the printed rules",
     'row: slice refutation': 'slice the row: characteristic polynomial of T_[0, 1] differs',
     'wrong cell decision': 'decision at sample 0 differs',

@@ -37,6 +37,11 @@ CORRUPTIONS = {
     "row: solved parameter": (P + "table2.row2.alphas", lambda d: _bump_term(d["alphas"]["alpha1"])),
     "row: singular pivots": (P + "table2.row2.alphas", lambda d: d["pivots"].__setitem__(0, 0)),
     "row: obstruction": (P + "sec4.2.no_i1", lambda d: _bump_term(d["obstruction"][1])),
+    "row: pivots not the first": (P + "table2.row2", lambda d: d["pivots"].__setitem__(0, d["pivots"][0] + 1)),
+    "row: cofactor": (P + "table1.row2", lambda d: _bump_term(d["cofactor"])),
+    "row: family support": (P + "table1.row2", lambda d: d["support"][0].__setitem__(1, "-3")),
+    "row: symbol": (P + "table2.row2", lambda d: _bump_term(d["symbol"])),
+    "base: refinement degree": (P + "sec4.1.2", lambda d: d["refinement"].__setitem__("degree", 4)),
     "row: claimed solvable": (P + "sec4.2.no_i1", lambda d: d.__setitem__("solvable", True)),
     "row: generation degree": (P + "table3.row2", lambda d: d["generation"].__setitem__("offset", 7)),
     "row: refinement degree": (P + "table4.row2", lambda d: d["refinement"].__setitem__("degree", 5)),
@@ -79,6 +84,11 @@ CAUGHT_BY = {
     'row: solved parameter': "the certificate's values do not solve the pivot equations",
     'row: singular pivots': 'the pivot equations do not determine the unknowns (singular coefficient matrix)',
     'row: obstruction': 'the obstruction differs',
+    'row: pivots not the first': 'the pivots are not the first independent equations',
+    'row: cofactor': 'the cofactor b(z) with the solved parameters differs',
+    'row: family support': 'support differs (per index j and constant)',
+    'row: symbol': 'the symbol S with the solved parameters differs',
+    'base: refinement degree': 'refinement degree differs',
     'row: claimed solvable': 'solvability differs',
     'row: special value': 'special values differ',
 }
@@ -194,3 +204,19 @@ def test_prover_pseudo_spline_textbook():
     for m in range(1, 5):
         assert 2 * pseudo_spline.type2_mask(L, m, 0) == 2 * z ** (-m) * ((1 + z) / 2) ** (2 * m)
     assert 16 * 2 * pseudo_spline.type2_mask(L, 2, 1) == -z ** -3 + 9 * z ** -1 + 16 + 9 * z - z ** 3
+
+
+def test_ideals_are_checked_not_completed():
+    """The checker's Groebner bases come from inter-reduction and Buchberger's criterion only: an
+    ideal whose inter-reduced generators are no Groebner basis is reported, not completed; radical
+    membership outside ideals of the shape x - f(smaller variables) is reported too."""
+    from subdivcheck.exact import CertificateError
+    from subdivcheck.kinds import proof
+
+    a1, a2, m2 = proof.G["alpha1"], proof.G["alpha2"], proof.G["M2"]
+    assert proof.basis([2 * a1 - 4 * m2, a2 + a1]) == sorted([a1 - 2 * m2, a2 + 2 * m2], key=str)
+    assert proof.contains([a1 - m2], a1**2 - m2**2) and not proof.contains([a1 - m2], a1)
+    with pytest.raises(CertificateError, match="Buchberger's criterion fails"):
+        proof.basis([a1**2 - a2, a1 * a2 - 1])
+    with pytest.raises(CertificateError, match="radical membership is not decided"):
+        proof.in_radical([a1**2], a1)

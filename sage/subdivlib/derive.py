@@ -13,7 +13,7 @@ from sage.all__sagemath_modules import QQ
 
 from . import background, construction, difference, encode, iff, smoothness
 from .criterion import criterion_set, decide_at, leading_divisor
-from .definitions import Definitions, Question, load_definitions
+from .definitions import DefinitionError, Definitions, Question, load_definitions
 from .factorization import factorize, special_values
 from .local_matrix import characteristic_polynomial, eigen_factors, huang_orders, local_matrix
 from .reproduction import degree as reproduction_degree
@@ -291,30 +291,53 @@ def certificate_path(out_dir: Path, claim_id: str) -> Path:
     return out_dir / paper / f"{place}.json"
 
 
-def derive_paper(transcription: Path, out_dir: Path,
-                 derivations: dict[str, Callable[[Analysis, Question], dict]] = DERIVATIONS) -> int:
-    """Write one certificate per claim of the transcription into ``out_dir/<paper>/``.
+#: what a derivation gives for one claim: ``(scheme, fields, body)``, ``fields`` being the scheme's
+#: definition for the checker to rebuild (``arity``, ``parameter``, ``mask``; empty for a claim on
+#: several schemes or none), or ``None`` for a claim checked without a certificate
+Derived = tuple[str, dict, dict] | None
 
-    The paper's folder is replaced only once every certificate has been derived."""
-    definitions: Definitions = load_definitions(transcription)
-    analyses = {key: Analysis(Scheme.from_definition(d)) for key, d in definitions.schemes.items()}
-    for analysis in analyses.values():
-        analysis.transcription = transcription  # read by derivations of definitions beyond the rules
+
+def envelope(question: Question, scheme: str, fields: dict, body: dict) -> dict:
+    """The one certificate envelope (checks/FORMAT.md, "Certificates"): what the checker compares
+    before anything else (``format``, ``claim``, ``kind``, ``scheme``), the scheme's definition, the body."""
+    return {"format": FORMAT, "claim": question.id, "kind": question.kind, "scheme": scheme, **fields, **body}
+
+
+def derive_claims(transcription: Path, definitions: Definitions, out_dir: Path,
+                  derive_one: Callable[[Question], Derived]) -> int:
+    """The one driver of both papers: each claim's certificate in ``out_dir/<paper>/<place>.json``;
+    the paper's folder is replaced only once every certificate has been derived. A definition that
+    does not make sense stops the run with a message naming the transcription and the claim."""
     done = encode.progress(f"{definitions.paper}: claims", len(definitions.questions))
     with encode.staged(out_dir, definitions.paper) as staging:
         for question in definitions.questions:
             next(done)
-            if question.kind in MULTI_SCHEME:
-                body = MULTI_SCHEME[question.kind](analyses, question)
-                certificate = {"format": FORMAT, "claim": question.id, "kind": question.kind, "scheme": "", **body}
-                encode.write(certificate_path(staging, question.id), certificate)
-                continue
-            if question.kind not in derivations:
-                continue  # a claim checked without a certificate (e.g. a citation)
-            analysis = analyses[question.scheme]
-            body = derivations[question.kind](analysis, question)
-            certificate = {"format": FORMAT, "claim": question.id, "kind": question.kind,
-                           "scheme": question.scheme, "arity": analysis.scheme.arity,
-                           "parameter": str(analysis.scheme.parameter), "mask": analysis.mask, **body}
-            encode.write(certificate_path(staging, question.id), certificate)
+            try:
+                derived = derive_one(question)
+            except (KeyError, ValueError) as error:
+                if isinstance(error, DefinitionError):
+                    raise
+                raise DefinitionError(f"{transcription}: claim {question.id}: {error}") from None
+            if derived is not None:
+                encode.write(certificate_path(staging, question.id), envelope(question, *derived))
     return len(definitions.questions)
+
+
+def derive_paper(transcription: Path, out_dir: Path,
+                 derivations: dict[str, Callable[[Analysis, Question], dict]] = DERIVATIONS) -> int:
+    """Huang 2006: one certificate per claim of the transcription (``DERIVATIONS``, ``MULTI_SCHEME``)."""
+    definitions: Definitions = load_definitions(transcription)
+    analyses = {key: Analysis(Scheme.from_definition(d)) for key, d in definitions.schemes.items()}
+    for analysis in analyses.values():
+        analysis.transcription = transcription  # read by derivations of definitions beyond the rules
+
+    def derive_one(question: Question) -> Derived:
+        if question.kind in MULTI_SCHEME:
+            return "", {}, MULTI_SCHEME[question.kind](analyses, question)
+        if question.kind not in derivations:
+            return None  # a claim checked without a certificate (e.g. a citation)
+        analysis = analyses[question.scheme]
+        return question.scheme, {"arity": analysis.scheme.arity, "parameter": str(analysis.scheme.parameter),
+                                 "mask": analysis.mask}, derivations[question.kind](analysis, question)
+
+    return derive_claims(transcription, definitions, out_dir, derive_one)

@@ -70,8 +70,7 @@ def sufficiency_instance(analysis: Any, level: int, limits: Limits = SEARCH) -> 
         if witness is not None:
             break
     return {"level": level, "witness": witness,
-            "search": {"cells": len(cells), "grid": GRID, "ends": ENDS, "values": tried, "criterion_holds": holding,
-                       "word_length": length}}
+            "search": {"cells": len(cells), "values": tried, "criterion_holds": holding, "word_length": length}}
 
 
 def sufficiency_certificate(analyses: dict[str, Any], question: Any) -> dict:

@@ -11,19 +11,16 @@ from __future__ import annotations
 import multiprocessing
 import os
 from pathlib import Path
-from typing import Any
+from typing import Any, Callable
 
 from sage.all__sagemath_modules import QQ, PolynomialRing
 
 from . import background, encode, leibniz, pseudo_spline, smoothness
 from .definitions import Definitions, DefinitionError, Question, load_definitions
-from .derive import Analysis, criterion_cells, precision_certificate
+from .derive import Analysis, Derived, criterion_cells, derive_claims, precision_certificate
 from .scheme import Scheme
 from .reproduction_symbol import (Symbol, generation, multiplicity, perturbation, refinement,
                                   reproduction_order, rise, ring_of, solve_primal)
-
-FORMAT = "subdivcheck-certificate/1"
-
 
 # ------------------------------------------------------------------------------------ encoding
 
@@ -162,6 +159,11 @@ def row_data(base: Base, order: int, target: int) -> dict:
         data["rise"] = [{"value": encode.rational(v), "degree": k} for v, k in rise(T, free, conditions)]
     data["free"] = [str(f) for f in free]
     return data
+
+
+def row_solution(row: dict) -> dict:
+    """The row's solution and its pivot equations (``row_data``), the witness the checker substitutes."""
+    return {"alphas": row["alphas"], "pivots": row["pivots"]}
 
 
 def base_data(base: Base) -> dict:
@@ -354,6 +356,39 @@ def continuity_data(question: Question, row: tuple[list[str], list], certificate
 
 # ------------------------------------------------------------------------------------ driver
 
+class Paper:
+    """What the derivations of one transcription share: the schemes, the solved rows (each once),
+    the axis slices of the rows with arbitrary parameters and their continuity certificates."""
+
+    def __init__(self, bases: dict[str, Base]):
+        self.bases = bases
+        self.rows: dict[str, tuple] = {}
+        self.certificates: dict[tuple, dict] = {}
+        self._solved: dict[tuple, dict] = {}
+
+    def row(self, key: str, order: int, target: int) -> dict:
+        if (key, order, target) not in self._solved:
+            self._solved[(key, order, target)] = row_data(self.bases[key], order, target)
+        return self._solved[(key, order, target)]
+
+
+#: claim kind -> its derivation from the paper's shared objects, the question and its scheme (if any)
+DERIVATIONS: dict[str, Callable[[Paper, Question, Base | None], dict]] = {
+    "table_row": lambda paper, q, base: paper.row(q.scheme, int(q.options["perturbation"]), int(q.options["target"])),
+    "base_symbol": lambda paper, q, base: base_data(base),
+    "proof": lambda paper, q, base: proof_data(q),
+    "pseudo_spline": lambda paper, q, base: pseudo_data(q, base),
+    "lemma": lambda paper, q, base: lemma_data(q, base),
+    "row_continuity": lambda paper, q, base: {**continuity_data(q, paper.rows[q.id], paper.certificates),
+                                              **row_solution(paper.row(q.scheme, int(q.options["perturbation"]),
+                                                                       int(q.options["target"])))},
+    # Riesenfeld (the introduction): checks/subdivcheck/kinds/background.py
+    "bspline": lambda paper, q, base: background.bspline_data(q),
+    # e.g. the pseudo-splines of the introduction
+    "precision": lambda paper, q, base: precision_certificate(Analysis(Scheme.from_definition(base.definition)), q),
+}
+
+
 def _plain(value: Any) -> Any:
     """Sage integers and booleans as plain JSON values."""
     if isinstance(value, dict):
@@ -371,57 +406,27 @@ def _plain(value: Any) -> Any:
 
 
 def derive(transcription: Path, out_dir: Path) -> int:
+    """Sun and Qi 2023: one certificate per claim (``DERIVATIONS``), through the common driver."""
     definitions: Definitions = load_definitions(transcription)
-    bases = {key: Base(d) for key, d in definitions.schemes.items()}
-    cache: dict[tuple, dict] = {}
-
-    def row(key: str, order: int, target: int) -> dict:
-        if (key, order, target) not in cache:
-            cache[(key, order, target)] = row_data(bases[key], order, target)
-        return cache[(key, order, target)]
-
+    paper = Paper({key: Base(d) for key, d in definitions.schemes.items()})
     try:
-        rows = {q.id: row_slices(q, bases[q.scheme]) for q in definitions.questions if q.kind == "row_continuity"}
-        jobs = [job for q in definitions.questions if q.id in rows for job in slice_jobs(q, rows[q.id])]
+        paper.rows = {q.id: row_slices(q, paper.bases[q.scheme]) for q in definitions.questions
+                      if q.kind == "row_continuity"}
+        jobs = [job for q in definitions.questions if q.id in paper.rows for job in slice_jobs(q, paper.rows[q.id])]
     except (KeyError, ValueError) as error:
         if isinstance(error, DefinitionError):
             raise
         raise DefinitionError(f"{transcription}: a row_continuity claim: {error}") from None
-    certificates = slice_certificates(jobs, min(2, os.cpu_count() or 1))
-    done = encode.progress(f"{definitions.paper}: claims", len(definitions.questions))
-    with encode.staged(out_dir, definitions.paper) as staging:
-        for q in definitions.questions:
-            next(done)
-            if q.kind == "unavailable":
-                continue  # checked without a certificate
-            base = bases.get(q.scheme)
-            try:
-                if q.kind == "table_row":
-                    body = row(q.scheme, int(q.options["perturbation"]), int(q.options["target"]))
-                elif q.kind == "base_symbol":
-                    body = base_data(base)
-                elif q.kind == "proof":
-                    body = proof_data(q)
-                elif q.kind == "pseudo_spline":
-                    body = pseudo_data(q, base)
-                elif q.kind == "lemma":
-                    body = lemma_data(q, base)
-                elif q.kind == "row_continuity":
-                    body = continuity_data(q, rows[q.id], certificates)
-                elif q.kind == "bspline":  # Riesenfeld (the introduction): checks/subdivcheck/kinds/background.py
-                    body = background.bspline_data(q)
-                elif q.kind == "precision":  # e.g. the pseudo-splines of the introduction
-                    body = precision_certificate(Analysis(Scheme.from_definition(base.definition)), q)
-                else:
-                    raise DefinitionError(f"{transcription}: claim {q.id}: unknown kind {q.kind!r}")
-            except (KeyError, ValueError) as error:
-                if isinstance(error, DefinitionError):
-                    raise
-                raise DefinitionError(f"{transcription}: claim {q.id}: {error}") from None
-            certificate = {"format": FORMAT, "claim": q.id, "kind": q.kind, "scheme": q.scheme,
-                           "arity": base.definition.arity if base else 2,
-                           "parameter": base.definition.parameter if base else "t",
-                           "mask": base.mask_field() if base else None, **body}
-            paper, place = q.id.split(":", 1)
-            encode.write(staging / paper / f"{place}.json", _plain(certificate))
-    return len(definitions.questions)
+    paper.certificates = slice_certificates(jobs, min(2, os.cpu_count() or 1))
+
+    def derive_one(q: Question) -> Derived:
+        if q.kind == "unavailable":
+            return None  # checked without a certificate
+        if q.kind not in DERIVATIONS:
+            raise DefinitionError(f"{transcription}: claim {q.id}: unknown kind {q.kind!r}")
+        base = paper.bases.get(q.scheme)
+        fields = {"arity": base.definition.arity if base else 2, "parameter": base.definition.parameter if base else "t",
+                  "mask": base.mask_field() if base else None}
+        return q.scheme, _plain(fields), _plain(DERIVATIONS[q.kind](paper, q, base))
+
+    return derive_claims(transcription, definitions, out_dir, derive_one)

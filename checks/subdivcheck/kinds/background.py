@@ -21,9 +21,9 @@ import sympy
 
 from .. import exact
 from ..outcome import Outcome, published_rational, require, show
+from ..scheme import index0, verify_mask, verify_width
 from ..transcription import Claim, SchemeEntry, TranscriptionError, expression
 from . import kind, point_smoothness, precision, reach
-from .structure import index0, verify_mask, verify_width
 
 X = sympy.Symbol("x")
 Z = sympy.Symbol("z")

@@ -14,16 +14,14 @@ import flint
 import sympy
 
 from .. import exact
-from ..algebra import symbol
+from ..algebra import analyse, refinement_degree, symbol
 from ..difference import divide, transition_matrices
 from ..exact import CertificateError
 from ..local import at, entries, huang_orders, is_invariant, polys, verify_charpoly, window
 from ..outcome import Outcome, decide, require, show
+from ..scheme import verify_mask, width
 from ..transcription import Claim, SchemeEntry, TranscriptionError, expression, formula
-from .factorization import analyse
-from .precision import degree as reproduction_degree
-from . import kind, structure
-from .structure import width
+from . import kind
 
 X, Z = sympy.Symbol("x"), sympy.Symbol("z")
 
@@ -266,7 +264,7 @@ def compare_romani(claim: Claim, schemes: dict[str, SchemeEntry], certificate: d
     for entry in entries:
         scheme = schemes[entry["scheme"]]
         try:
-            structure.verify_mask(entry, scheme)
+            verify_mask(entry, scheme)
             results = verify_romani(scheme, entry)
         except CertificateError as error:
             raise CertificateError(f"scheme {scheme.key}: {error}") from None
@@ -340,7 +338,7 @@ def compare_rules(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outco
     mask = {n: c.as_expr() for n, c in scheme.mask.items()}
     residues = sorted({n % a for n in mask})
     symmetric = all(sympy.expand(mask.get(-n, sympy.Integer(0)) - c) == 0 for n, c in mask.items())
-    generic = reproduction_degree(mask, a)
+    generic = refinement_degree(mask, a)[0]
     require(certificate["residues"] == residues, "residues of the rule set differ")
     require(certificate["symmetric"] == symmetric, "symmetry decision differs")
     require(certificate["reproduction_degree"] == generic, "degree of reproduction differs")

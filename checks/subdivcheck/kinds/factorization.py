@@ -1,59 +1,17 @@
-"""Extraction of ``sigma_a(z) = 1 + ... + z^(a-1)`` (Huang, Step 3 and Section 3):
-``a^k z^{(a-1)(k+1)} m(z) = sigma_a(z)^{k+1} d_k(z)``, ``k`` maximal, and the special parameter
-values where more factors come out (the common roots of the remainder of ``d_k`` mod ``sigma_a``)."""
+"""Huang, Step 3 and Section 3: the certified extraction of ``sigma_a(z) = 1 + ... + z^(a-1)``,
+``a^k z^{(a-1)(k+1)} m(z) = sigma_a(z)^{k+1} d_k(z)`` (the extraction itself: ``algebra.analyse``),
+multiplied back, with its obstruction and special values, compared with the paper."""
 from __future__ import annotations
-
-from dataclasses import dataclass
 
 import sympy
 
 from .. import exact
-from ..algebra import sigma, sigma_multiplicity, symbol
+from ..algebra import Extraction, analyse, extract, sigma, symbol  # noqa: F401  (analyse: the kinds' entry)
 from ..outcome import Outcome, decide, published_expr, published_rational, require
 from ..transcription import Claim, SchemeEntry
 from . import kind
 
 Z = sympy.Symbol("z")
-
-
-@dataclass(frozen=True)
-class Extraction:
-    k: int
-    d: sympy.Expr  # d_k(z), a Laurent polynomial in z over QQ[param]
-
-
-def extract(symbol_expr: sympy.Expr, arity: int, parameter: str) -> tuple[Extraction, sympy.Poly]:
-    """Divide by ``sigma_a`` as often as it goes identically; return the remainder of the next try."""
-    multiplicity, p, low = sigma_multiplicity(symbol_expr, arity, parameter)
-    remainder = p.rem(sympy.Poly(sigma(arity), Z, domain=p.domain))
-    require(multiplicity >= 1, "sigma_a does not divide the symbol (stencils do not sum to 1)")
-    k = multiplicity - 1
-    d = sympy.expand(sympy.Integer(arity)**k * p.as_expr() * Z**((arity - 1) * (k + 1) + low))
-    return Extraction(k, d), remainder
-
-
-def special_values(remainder: sympy.Poly, parameter: str) -> list[sympy.Rational]:
-    """The real parameter values where ``sigma_a`` divides once more (all must be rational here)."""
-    t = sympy.Symbol(parameter)
-    common = sympy.Integer(0)
-    for c in remainder.all_coeffs():
-        common = sympy.gcd(common, c)
-    if not common.free_symbols:
-        return []
-    roots = sympy.Poly(common, t).real_roots()
-    require(all(r.is_Rational for r in roots), "irrational special values are not handled")
-    return sorted(set(roots))
-
-
-def analyse(scheme: SchemeEntry) -> tuple[Extraction, dict[sympy.Rational, Extraction]]:
-    """The generic extraction and the extraction at each special value (substituted first)."""
-    m = symbol(scheme)
-    generic, remainder = extract(m, scheme.arity, scheme.parameter)
-    t = sympy.Symbol(scheme.parameter)
-    special = {}
-    for value in special_values(remainder, scheme.parameter):
-        special[value] = extract(sympy.expand(m.subs(t, value)), scheme.arity, scheme.parameter)[0]
-    return generic, special
 
 
 def verify(scheme: SchemeEntry, certificate: dict) -> tuple[Extraction, dict[sympy.Rational, Extraction]]:

@@ -23,8 +23,9 @@ import flint
 from ..difference import difference, not_stable, word_product
 from ..exact import Algebraic, fq, q, sign
 from ..outcome import Outcome, require
+from ..scheme import rebuild, verify_mask
 from ..transcription import Claim, SchemeEntry
-from . import criterion, kind, smoothness, structure
+from . import criterion, kind, smoothness
 
 
 def _instances(claim: Claim, entries: list[dict], keys: tuple[str, ...]) -> None:
@@ -36,7 +37,7 @@ def _instances(claim: Claim, entries: list[dict], keys: tuple[str, ...]) -> None
 def criterion_at(scheme: SchemeEntry, value: Fraction, level: int) -> bool:
     """Step 4 at level ``level`` at one rational parameter value (local matrices from the mask)."""
     charpolys = []
-    for m in structure.rebuild(scheme):
+    for m in rebuild(scheme):
         n = len(m)
         charpolys.append(flint.fmpq_mat(n, n, [fq(q(e.eval(q(str(value)))) if not e.is_zero else 0)
                                                for row in m for e in row]).charpoly())
@@ -65,7 +66,7 @@ def compare_sufficiency(claim: Claim, schemes: dict[str, SchemeEntry], certifica
     found, searched, unstable = [], [], []
     for entry in entries:
         scheme, level = schemes[entry["scheme"]], int(entry["level"])
-        structure.verify_mask(entry, scheme)
+        verify_mask(entry, scheme)
         s = entry["search"]
         searched.append(f"{scheme.key} C^{level}: {s['values']} values in {s['cells']} cell(s) of the criterion, "
                         f"the criterion holding at {s['criterion_holds']}, words up to length {s['word_length']}")

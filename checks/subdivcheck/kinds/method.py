@@ -10,12 +10,12 @@ import flint
 import sympy
 
 from .. import exact
+from ..algebra import analyse
 from ..local import at
 from ..outcome import Outcome, decide, prose, require, show
+from ..scheme import rebuild
 from ..transcription import Claim, SchemeEntry, TranscriptionError, expression, formula
 from . import criterion, kind
-from .factorization import analyse
-from .structure import rebuild
 
 X = sympy.Symbol("x")
 

@@ -1,5 +1,6 @@
 """Sun and Qi 2023, Section 3: the derivative systems of Theorems 1 and 2, re-derived by the Leibniz
-rule and compared with the printed lines as polynomial ideals (sympy Groebner bases, lex order).
+rule and compared with the printed lines as polynomial ideals (reduced lex Groebner bases, checked
+by inter-reduction and Buchberger's criterion, never completed; membership by division).
 
 ``S = a b``, ``b = 1 + sum_k alpha_k (z^-k + z^k - 2)``: ``b^(n)(1) = sum_k alpha_k c_n(k)`` with
 ``c_n(x) = (-x)_n + (x)_n`` (falling factorials), which for ``n <= 5`` is a combination of the moments
@@ -11,6 +12,8 @@ before it), ``lines`` (each printed line equivalent to the exact line given the 
 or the same radical, as the system: the "iff" of the theorems).
 """
 from __future__ import annotations
+
+from itertools import combinations
 
 import sympy
 
@@ -71,39 +74,66 @@ def system(case: str, degree: int) -> list[sympy.Expr]:
 
 
 _BASES: dict = {}
+GENS = [G[v] for v in VARIABLES]
 
 
-def _groebner(polys: list[sympy.Expr]):
-    key = tuple(sorted(sympy.srepr(p) for p in polys))
-    if key not in _BASES:
-        _BASES[key] = sympy.groebner(polys, *[G[v] for v in VARIABLES], order="lex", domain=sympy.QQ)
-    return _BASES[key]
+def _remainder(f: sympy.Expr, divisors: list[sympy.Expr]) -> sympy.Expr:
+    """The remainder of multivariate division of ``f`` by ``divisors`` (lex order of ``VARIABLES``)."""
+    return sympy.reduced(sympy.expand(f), divisors, *GENS, order="lex")[1] if divisors else sympy.expand(f)
+
+
+def _monic(f: sympy.Expr) -> sympy.Expr:
+    return sympy.expand(f / sympy.Poly(f, *GENS).LC(order="lex"))
+
+
+def _s_polynomial(f: sympy.Expr, g: sympy.Expr) -> sympy.Expr:
+    """``lcm/LT(f) f - lcm/LT(g) g`` for monic ``f``, ``g`` (lcm of the leading monomials)."""
+    mf, mg = (sympy.Poly(h, *GENS).LM(order="lex").exponents for h in (f, g))
+    lcm = [max(a, b) for a, b in zip(mf, mg)]
+    return sympy.expand(sympy.prod([x**(c - a) for x, c, a in zip(GENS, lcm, mf)]) * f
+                        - sympy.prod([x**(c - b) for x, c, b in zip(GENS, lcm, mg)]) * g)
 
 
 def basis(polys: list[sympy.Expr]) -> list[sympy.Expr]:
+    """The reduced lex Groebner basis of the ideal of ``polys``, checked rather than computed: the
+    polynomials are inter-reduced by division (each replaced by its remainder modulo the others,
+    which keeps the ideal) and made monic, and Buchberger's criterion (every S-polynomial divides to
+    zero) shows the result a Groebner basis; reduced and monic, it is the unique reduced one. Where
+    the criterion fails the lines are not decided here (a Groebner completion would be needed)."""
     polys = [sympy.expand(p) for p in polys if sympy.expand(p) != 0]
-    if not polys:
-        return []
-    gb = _groebner(polys)
-    return sorted((sympy.expand(g.as_expr() / sympy.Poly(g, *[G[v] for v in VARIABLES]).LC(order="lex"))
-                   for g in gb.polys), key=str)
+    key = tuple(sorted(sympy.srepr(p) for p in polys))
+    if key not in _BASES:
+        reduced = [_monic(p) for p in polys]
+        i = 0
+        while i < len(reduced):
+            rest = reduced[:i] + reduced[i + 1:]
+            r = _remainder(reduced[i], rest)
+            if r == reduced[i]:
+                i += 1
+            else:
+                reduced, i = rest[:i] + ([_monic(r)] if r != 0 else []) + rest[i:], 0
+        require(all(_remainder(_s_polynomial(f, g), reduced) == 0 for f, g in combinations(reduced, 2)),
+                "Buchberger's criterion fails for the inter-reduced equations: their ideal is not decided "
+                "without a Groebner completion")
+        _BASES[key] = sorted(reduced, key=str)
+    return _BASES[key]
 
 
 def contains(polys: list[sympy.Expr], p: sympy.Expr) -> bool:
-    p = sympy.expand(p)
-    if p == 0:
-        return True
-    polys = [q for q in polys if sympy.expand(q) != 0]
-    if not polys:
-        return False
-    return _groebner([sympy.expand(q) for q in polys]).contains(p)
+    """``p`` in the ideal of ``polys``: its remainder modulo the checked Groebner basis is zero."""
+    return sympy.expand(p) == 0 or (bool(basis(polys)) and _remainder(p, basis(polys)) == 0)
 
 
 def in_radical(polys: list[sympy.Expr], p: sympy.Expr) -> bool:
-    """Rabinowitsch: ``p`` vanishes on the variety of ``polys`` iff ``1`` is in ``(polys, 1 - y p)``."""
-    y = sympy.Symbol("_y")
-    gb = sympy.groebner([*polys, 1 - y * p], y, *[G[v] for v in VARIABLES], order="lex", domain=sympy.QQ)
-    return gb.exprs == [1]
+    """``p`` vanishes on the variety of ``polys``. Decided where the reduced basis has the shape
+    ``x - f(smaller variables)`` throughout: then ``QQ[x]/I`` is a polynomial ring in the other
+    variables, ``I`` is prime, and its radical is ``I`` itself."""
+    if contains(polys, p):
+        return True
+    leads = [sympy.Poly(g, *GENS).LM(order="lex").exponents for g in basis(polys)]
+    require(all(sum(m) == 1 for m in leads), "radical membership is not decided: the ideal is not of the "
+            "shape x - f(smaller variables)")
+    return False
 
 
 def verify(certificate: dict) -> tuple[str, int, list[sympy.Expr]]:

@@ -1,8 +1,9 @@
 """Sun and Qi 2023: convergence of the table rows whose free parameters are called arbitrary
 (issue #5 applied to Section 4), re-verified from the transcription.
 
-The checker solves the row itself (``symbol.solve_row``: ``S = a(z) b(z)`` with the reproduction
-conditions of the row's degree solved for ``alpha_1..alpha_(target-1)/2``), cuts it into the axis
+The checker rebuilds the row (``symbol.row_solution``: ``S = a(z) b(z)`` with the certificate's
+values of ``alpha_1..alpha_(target-1)/2``, checked to be the unique solution of the reproduction
+conditions of the row's degree, by substitution), cuts it into the axis
 slices the certificate decides (one free parameter, the others ``0``; the family in ``j`` at each
 member the certificate lists, at least ``j = 4``) and re-verifies each slice's continuity certificate
 as a one-parameter family (``smoothness.verify``); for a row with one free parameter also the
@@ -20,14 +21,14 @@ from ..outcome import Outcome, require
 from ..transcription import Claim, SchemeEntry, laurent_terms
 from . import smoothness, structure
 from .criterion import _set_tex, parse_set
-from .symbol import Z, base_expr, solve_row
+from .symbol import Z, base_expr, row_solution
 
 
-def row_symbol(scheme: SchemeEntry, order: int, target: int) -> tuple[sympy.Expr, list[sympy.Symbol]]:
+def row_symbol(scheme: SchemeEntry, order: int, target: int, certificate: dict) -> tuple[sympy.Expr, list[sympy.Symbol]]:
     """``S`` of the row with the solved parameters, and its free parameters (sorted by name)."""
-    b, unknowns, _, solutions = solve_row(scheme, order, target)
-    require(len(solutions) == 1, "the row's reproduction conditions have no unique solution")
-    s = sympy.expand(base_expr(scheme) * b.subs(solutions[0]))
+    b, _, solution, residuals = row_solution(scheme, order, target, certificate)
+    require(not any(residuals), "the row's reproduction conditions have no unique solution")
+    s = sympy.expand(base_expr(scheme) * b.subs(solution))
     index = {sympy.Symbol(scheme.family["index"])} if scheme.family else set()
     free = sorted(s.free_symbols - {Z} - index, key=lambda x: x.name)
     return s, free
@@ -62,7 +63,7 @@ def compare(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome:
     order, target = int(claim.options["perturbation"]), int(claim.options["target"])
     require((certificate["level"], certificate["perturbation"], certificate["target"]) == (level, order, target),
             "the certificate decides another row or level")
-    s, free = row_symbol(scheme, order, target)
+    s, free = row_symbol(scheme, order, target, certificate)
     require(certificate["free"] == [f.name for f in free], "the free parameters differ")
     expected = [(j, p) for j in _members(scheme, certificate, target) for p in free]
     slices = certificate["slices"]

@@ -16,6 +16,7 @@ from .. import exact
 from ..algebra import check_solution, refinement_degree, same, sigma_multiplicity, sparse
 from ..expr import ParseError, parse, to_sympy
 from ..outcome import Outcome, decide_text, require, show
+from ..scheme import base_expr, verify_symbol_mask  # noqa: F401  (base_expr: kinds/row_smoothness.py)
 from ..transcription import Claim, SchemeEntry, TranscriptionError, expression
 from . import kind
 
@@ -23,30 +24,6 @@ Z = sympy.Symbol("z")
 
 
 # ------------------------------------------------------------------ schemes
-
-def base_expr(scheme: SchemeEntry) -> sympy.Expr:
-    if scheme.family:
-        f = scheme.family
-        j = sympy.Symbol(f["index"])
-        return f["factor"] * Z**(f["shift"] * j) * f["base"]**j
-    return sympy.expand(sum(c.as_expr() * Z**n for n, c in scheme.mask.items()))
-
-
-def verify_symbol_mask(certificate: dict, scheme: SchemeEntry) -> None:
-    require(certificate.get("arity") == scheme.arity, "arity differs from the transcription")
-    mask = certificate.get("mask")
-    if scheme.family:
-        require(isinstance(mask, dict) and mask.get("family") == scheme.family["index"],
-                "the certificate's family index differs")
-        j = sympy.Symbol(scheme.family["index"])
-        a = base_expr(scheme)
-        require(len(mask.get("samples", {})) >= 2, "too few samples of the family")
-        for value, data in mask["samples"].items():
-            require(same(sympy.expand(sympy.powsimp(a.subs(j, int(value)))), sparse(data)),
-                    f"the family at {j} = {value} differs from the transcription")
-        return
-    require(same(sparse(mask), base_expr(scheme)), "the certificate's mask is not the symbol of the transcription")
-
 
 def perturbation(order: int) -> sympy.Expr:
     return 1 + sum(sympy.Symbol(f"alpha{k}") * (Z**-k + Z**k - 2) for k in range(1, order + 1))
@@ -129,20 +106,20 @@ def row_system(scheme: SchemeEntry, order: int, target: int) -> tuple[sympy.Expr
     return b, unknowns, eqs
 
 
-def solve_row(scheme: SchemeEntry, order: int, target: int) -> tuple[sympy.Expr, list, list, list[dict]]:
-    """``row_system`` and sympy's solutions of it: the one re-solve left, for kinds/row_smoothness.py,
-    whose certificate does not carry the row's solution (the table row's certificate does)."""
+def row_solution(scheme: SchemeEntry, order: int, target: int,
+                 certificate: dict) -> tuple[sympy.Expr, list[sympy.Symbol], dict, list[sympy.Expr]]:
+    """``b``, the unknowns, the certificate's values ``alphas`` for them (unique: ``check_solution`` on
+    its ``pivots``) and the residuals of every reproduction condition at them (all zero iff solvable)."""
     b, unknowns, eqs = row_system(scheme, order, target)
-    return b, unknowns, eqs, sympy.solve(eqs, unknowns, dict=True)
+    require(sorted(certificate["alphas"]) == sorted(map(str, unknowns)), "the values of the unknowns differ")
+    solution = {u: sparse(certificate["alphas"][str(u)]) for u in unknowns}
+    return b, unknowns, solution, check_solution(eqs, unknowns, solution, certificate["pivots"])
 
 
 def _analyse_row(scheme: SchemeEntry, certificate: dict) -> dict:
     order, target = int(certificate["perturbation"]), int(certificate["target"])
-    b, unknowns, eqs = row_system(scheme, order, target)
+    b, unknowns, solution, residuals = row_solution(scheme, order, target, certificate)
     require(certificate["unknowns"] == [str(u) for u in unknowns], "unknowns differ")
-    require(sorted(certificate["alphas"]) == sorted(map(str, unknowns)), "the values of the unknowns differ")
-    solution = {u: sparse(certificate["alphas"][str(u)]) for u in unknowns}
-    residuals = check_solution(eqs, unknowns, solution, certificate["pivots"])
     result = {"order": order, "target": target, "unknowns": unknowns, "b": b}
     left = [r for r in residuals if r != 0]
     require(certificate["solvable"] == (not left), "solvability differs")
@@ -160,6 +137,12 @@ def _analyse_row(scheme: SchemeEntry, certificate: dict) -> dict:
     require(same(sparse(certificate["reproduction"]["next"][0]), d[r + 1]), "next reproduction defect differs")
     result.update(solvable=True, alphas=solution, cofactor=bs, order_at_1=r, derivatives=d)
     if scheme.family:
+        f = scheme.family
+        require(same(sparse(certificate["cofactor"]), bs), "the cofactor b(z) with the solved parameters differs")
+        exponents = [int(t.as_coeff_exponent(Z)[1]) for t in sympy.Add.make_args(sympy.expand(f["base"]))]
+        require([[exact.q(x) for x in end] for end in certificate["support"]]
+                == [[f["shift"] + min(exponents), -order], [f["shift"] + max(exponents), order]],
+                "support differs (per index j and constant)")
         m, nxt = multiplicity_at(sympy.expand(bs * Z**order), -1)
         g = certificate["generation"]
         require(g["per_index"] == 1 and g["offset"] == m - 1, "generation degree differs")
@@ -167,9 +150,11 @@ def _analyse_row(scheme: SchemeEntry, certificate: dict) -> dict:
         result.update(generation_offset=m - 1, degree=r)
         return result
     s = sympy.expand(base_expr(scheme) * bs)
+    require(same(sparse(certificate["symbol"]), s), "the symbol S with the solved parameters differs")
     low = laurent_low(s)
     m, nxt = multiplicity_at(sympy.expand(s * Z**(-low)), -1)
-    require(certificate["generation"]["offset"] == m - 1, "generation degree differs")
+    require(certificate["generation"]["offset"] == m - 1 and certificate["generation"]["per_index"] == 0,
+            "generation degree differs")
     require(same(sparse(certificate["generation"]["next"][0]), nxt), "generation defect differs")
     dr, defects = refinement(s, scheme.arity, sympy.Integer(0))
     require(certificate["refinement"]["degree"] == dr, "refinement degree differs")
@@ -321,7 +306,10 @@ def compare_base(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcom
     else:
         a = base_expr(scheme)
         m, nxt = multiplicity_at(sympy.expand(a * Z**(-laurent_low(a))), -1)
-        require(certificate["generation"]["offset"] == m - 1, "generation degree differs")
+        require(certificate["generation"]["offset"] == m - 1 and certificate["generation"]["per_index"] == 0,
+                "generation degree differs")
+        require(certificate["refinement"]["degree"] == refinement(a, scheme.arity, sympy.Integer(0))[0],
+                "refinement degree differs")
         generation = sympy.Integer(m - 1)
     require(len(certificate["generation"]["next"]) == 1 and same(sparse(certificate["generation"]["next"][0]), nxt),
             "generation defect differs")
