@@ -54,8 +54,8 @@ def test_no_mutant_is_caught_only_by_a_crash(sweep: list[dict]) -> None:
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="certificates still carry numbers no check reads "
-                   "(decimal approximations, search settings, symbols the checker rebuilds)")
+@pytest.mark.xfail(strict=True, reason="the smoothness family's certificates still carry numbers no check "
+                   "reads (decimal approximations, cell samples, search settings, some polytope vertices)")
 def test_every_number_in_a_certificate_is_checked(sweep: list[dict]) -> None:
     assert by_kind(sweep, "survived") == {}
 
