@@ -124,3 +124,16 @@ def test_interpolation_of_a_table_row(workspace):
                          'source = "author"\nseverity = "result"\npublished = { interpolatory = false }')
     assert workspace.check(claim) == 0
     assert workspace.verdicts()[claim]["verdict"] == "erratum"
+
+
+def test_every_kind_registers_its_check_once():
+    """Each kind module registers its checks itself (kinds.kind); together they cover every kind
+    the transcriptions may use, and a second registration of a name is refused."""
+    import pytest
+
+    from subdivcheck import kinds, verdicts
+    from subdivcheck.transcription import KINDS, NO_CERTIFICATE
+
+    assert set(verdicts.COMPARE) == set(KINDS) - NO_CERTIFICATE
+    with pytest.raises(RuntimeError, match="claim kind 'mask' is registered twice"):
+        kinds.kind("mask")(lambda claim, scheme, certificate: None)
