@@ -19,17 +19,23 @@ from .scheme import Scheme
 MAX_DEGREE = 40
 
 
-def conditions(scheme: Scheme, exponent: int) -> list[Any]:
-    """The defects ``sum_i m_{r - a i} i^e - (r/a)^e`` for ``r = 0..a-1``, in ``QQ[param]``."""
-    a = scheme.arity
+def refinement_defects(mask: dict[int, Any], arity: int, ring: Any, exponent: int, tau: Any = 0) -> list[Any]:
+    """The defects ``sum_i m_{r - a i} i^e - ((r - tau)/a)^e`` for ``r = 0..a-1``, in ``ring`` (one
+    refinement step of the samples of ``x^e``, shift ``tau``; the primal parametrization is ``tau = 0``).
+    The one copy of the refinement test: also ``reproduction_symbol.refinement``."""
     defects = []
-    for r in range(a):
-        total = scheme.ring(0)
-        for n, c in scheme.mask.items():
-            if (r - n) % a == 0:
-                total += c * QQ((r - n) // a) ** exponent
-        defects.append(total - (QQ(r) / a) ** exponent)
+    for r in range(arity):
+        total = ring(0)
+        for n, c in mask.items():
+            if (r - n) % arity == 0:
+                total += c * QQ((r - n) // arity) ** exponent
+        defects.append(total - ((QQ(r) - tau) / arity) ** exponent)
     return defects
+
+
+def conditions(scheme: Scheme, exponent: int) -> list[Any]:
+    """The defects of ``x^exponent`` in ``QQ[param]`` (primal)."""
+    return refinement_defects(scheme.mask, scheme.arity, scheme.ring, exponent)
 
 
 def degree(scheme: Scheme) -> int:

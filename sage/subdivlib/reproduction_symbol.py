@@ -21,6 +21,7 @@ from typing import Any
 from sage.all__sagemath_modules import QQ, PolynomialRing, PowerSeriesRing, factorial, gcd
 
 from .algebraic import real_roots_of
+from .reproduction import refinement_defects
 
 
 def ring_of(names: list[str]) -> Any:
@@ -144,16 +145,8 @@ def _falling(tau: Any, k: int) -> Any:
 def refinement(symbol: Symbol, tau: Any, limit: int = 16) -> tuple[int, list[Any]]:
     """Direct one-step refinement of ``x^e``: ``sum_i S_{r - a i} i^e = ((r - tau)/a)^e``; the largest
     ``d`` with all residues exact for ``e <= d`` and the defects at ``e = d + 1`` (finite masks)."""
-    a = symbol.arity
-    tau = QQ(tau)
     for e in range(limit):
-        defects = []
-        for r in range(a):
-            total = symbol.ring(0)
-            for n, c in symbol.mask.items():
-                if (r - n) % a == 0:
-                    total += c * QQ((r - n) // a) ** e
-            defects.append(total - ((QQ(r) - tau) / a) ** e)
+        defects = refinement_defects(symbol.mask, symbol.arity, symbol.ring, e, QQ(tau))
         if any(d != 0 for d in defects):
             return e - 1, defects
     raise ValueError("refinement limit reached")
