@@ -23,9 +23,9 @@ import flint
 import sympy
 
 from . import exact
-from .exact import CertificateError, fq
+from .algebra import require
+from .exact import fq
 from .polytope import verify_polytope_norm
-
 
 
 @dataclass(frozen=True)
@@ -75,19 +75,32 @@ def _coefficient(p: flint.fmpq_poly, k: int) -> flint.fmpq:
 
 
 def index_range(low: int, high: int, arity: int) -> tuple[int, int]:
+    """``I = [floor(al/(a-1)), max(ceil(be/(a-1)) - 1, floor(al/(a-1)))]`` for a mask on ``[al, be]``."""
     p = low // (arity - 1)
     return p, max(-(-high // (arity - 1)) - 1, p)
+
+
+def transition_matrices(mask: dict, arity: int, zero: object) -> tuple[tuple[int, int], list[list[list]]]:
+    """The index range ``I`` and ``(T_e)_{ij} = mask_{a i - j + e}`` (``i, j`` in ``I``, ``e < a``)."""
+    p, r = index_range(min(mask), max(mask), arity)
+    indices = range(p, r + 1)
+    return (p, r), [[[mask.get(arity * i - j + e, zero) for j in indices] for i in indices] for e in range(arity)]
 
 
 def t_poly(p: sympy.Poly) -> flint.fmpq_poly:
     return exact.flint_poly(p) if not p.is_zero else flint.fmpq_poly([])
 
 
-def mask_polys(scheme) -> dict[int, flint.fmpq_poly]:
-    """The mask ``{n: m_n(t)}`` of a one-parameter scheme, coefficients in python-flint."""
+def mask_polys(scheme, value: sympy.Rational | None = None) -> dict[int, flint.fmpq_poly]:
+    """The mask ``{n: m_n(t)}`` of a one-parameter scheme, coefficients in python-flint (the non-zero
+    constants ``m_n(value)`` if ``value`` is given)."""
     t = sympy.Symbol(scheme.parameter)
-    return {n: t_poly(c if c.gens == (t,) else sympy.Poly(c.as_expr(), t, domain=sympy.QQ))
+    mask = {n: t_poly(c if c.gens == (t,) else sympy.Poly(c.as_expr(), t, domain=sympy.QQ))
             for n, c in scheme.mask.items()}
+    if value is None:
+        return mask
+    at = fq(value)
+    return {n: flint.fmpq_poly([c(at)]) for n, c in mask.items() if c(at) != 0}
 
 
 def divide(coefficients: dict[int, flint.fmpq_poly], arity: int,
@@ -120,22 +133,14 @@ def divide(coefficients: dict[int, flint.fmpq_poly], arity: int,
 def difference(scheme, level: int, value: sympy.Rational | None = None, scale: bool = True) -> Difference | None:
     """The level-``k`` difference scheme of the scheme (at ``value`` if given), or ``None`` where
     ``sigma_a^{k+1}`` does not divide the symbol."""
-    m = mask_polys(scheme)
-    if value is not None:
-        at = fq(value)
-        m = {n: flint.fmpq_poly([c(at)]) for n, c in m.items()}
-        m = {n: c for n, c in m.items() if c != 0}
     a = scheme.arity
-    coefficients, exact_division = divide(m, a, level + 1)
+    coefficients, exact_division = divide(mask_polys(scheme, value), a, level + 1)
     if not exact_division:
         return None
     factor = flint.fmpq(a) ** level if scale else flint.fmpq(1)
     q = {n: c * factor for n, c in coefficients.items()}
-    p, r = index_range(min(q), max(q), a)
-    zero = flint.fmpq_poly([])
-    matrices = tuple(tuple(tuple(q.get(a * i - j + e, zero) for j in range(p, r + 1)) for i in range(p, r + 1))
-                     for e in range(a))
-    return Difference(a, q, (p, r), matrices)
+    index, matrices = transition_matrices(q, a, flint.fmpq_poly([]))
+    return Difference(a, q, index, tuple(tuple(tuple(row) for row in m) for m in matrices))
 
 
 def scaled(d: Difference, factor: flint.fmpq) -> Difference:
@@ -182,11 +187,6 @@ def word_product(d: Difference, word: list[int], value: flint.fmpq) -> flint.fmp
         require(isinstance(e, int) and 0 <= e < d.arity, f"bad letter {e!r} in a word")
         result = result * d.at(e, value)
     return result
-
-
-def require(condition: bool, message: str) -> None:
-    if not condition:
-        raise CertificateError(message)
 
 
 def not_stable(p: flint.fmpq_poly) -> bool:

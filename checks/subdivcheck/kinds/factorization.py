@@ -1,77 +1,26 @@
-"""Extraction of ``sigma_a(z) = 1 + ... + z^(a-1)`` (Huang, Step 3 and Section 3):
-``a^k z^{(a-1)(k+1)} m(z) = sigma_a(z)^{k+1} d_k(z)``, ``k`` maximal, and the special parameter
-values where more factors come out (the common roots of the remainder of ``d_k`` mod ``sigma_a``)."""
+"""Huang, Step 3 and Section 3: the certified extraction of ``sigma_a(z) = 1 + ... + z^(a-1)``,
+``a^k z^{(a-1)(k+1)} m(z) = sigma_a(z)^{k+1} d_k(z)`` (the extraction itself: ``algebra.analyse``),
+multiplied back, with its obstruction and special values, compared with the paper."""
 from __future__ import annotations
-
-from dataclasses import dataclass
 
 import sympy
 
 from .. import exact
+from ..algebra import Extraction, analyse, extract, sigma, symbol  # noqa: F401  (analyse: the kinds' entry)
 from ..outcome import Outcome, decide, published_expr, published_rational, require
 from ..transcription import Claim, SchemeEntry
-from .structure import symbol
+from . import kind
 
 Z = sympy.Symbol("z")
-
-
-@dataclass(frozen=True)
-class Extraction:
-    k: int
-    d: sympy.Expr  # d_k(z), a Laurent polynomial in z over QQ[param]
-
-
-def sigma(arity: int) -> sympy.Expr:
-    return sum(Z**i for i in range(arity))
-
-
-def extract(symbol_expr: sympy.Expr, arity: int, parameter: str) -> tuple[Extraction, sympy.Poly]:
-    """Divide by ``sigma_a`` as often as it goes identically; return the remainder of the next try."""
-    t = sympy.Symbol(parameter)
-    low = min(int(term.as_coeff_exponent(Z)[1]) for term in sympy.Add.make_args(sympy.expand(symbol_expr)))
-    domain = sympy.QQ[t]
-    p = sympy.Poly(sympy.expand(symbol_expr * Z**(-low)), Z, domain=domain)
-    s = sympy.Poly(sigma(arity), Z, domain=domain)
-    multiplicity = 0
-    while True:
-        quotient, remainder = p.div(s)
-        if not remainder.is_zero:
-            break
-        p, multiplicity = quotient, multiplicity + 1
-    require(multiplicity >= 1, "sigma_a does not divide the symbol (stencils do not sum to 1)")
-    k = multiplicity - 1
-    d = sympy.expand(sympy.Integer(arity)**k * p.as_expr() * Z**((arity - 1) * (k + 1) + low))
-    return Extraction(k, d), remainder
-
-
-def special_values(remainder: sympy.Poly, parameter: str) -> list[sympy.Rational]:
-    """The real parameter values where ``sigma_a`` divides once more (all must be rational here)."""
-    t = sympy.Symbol(parameter)
-    common = sympy.Integer(0)
-    for c in remainder.all_coeffs():
-        common = sympy.gcd(common, c)
-    if not common.free_symbols:
-        return []
-    roots = sympy.Poly(common, t).real_roots()
-    require(all(r.is_Rational for r in roots), "irrational special values are not handled")
-    return sorted(set(roots))
-
-
-def analyse(scheme: SchemeEntry) -> tuple[Extraction, dict[sympy.Rational, Extraction]]:
-    """The generic extraction and the extraction at each special value (substituted first)."""
-    m = symbol(scheme)
-    generic, remainder = extract(m, scheme.arity, scheme.parameter)
-    t = sympy.Symbol(scheme.parameter)
-    special = {}
-    for value in special_values(remainder, scheme.parameter):
-        special[value] = extract(sympy.expand(m.subs(t, value)), scheme.arity, scheme.parameter)[0]
-    return generic, special
 
 
 def verify(scheme: SchemeEntry, certificate: dict) -> tuple[Extraction, dict[sympy.Rational, Extraction]]:
     """Re-verify the certified extraction against an independent one."""
     generic, special = analyse(scheme)
     a, m = scheme.arity, symbol(scheme)
+    remainder = extract(m, a, scheme.parameter)[1]
+    require(sympy.expand(exact.poly(certificate["obstruction"]).as_expr() - remainder.as_expr()) == 0,
+            "the obstruction (remainder of d_k modulo sigma_a) differs")
     k, d = certificate["k"], exact.laurent_expr(certificate["d"])
     require(k == generic.k, f"k = {k} is not the number of factors that can be extracted ({generic.k})")
     require(sympy.expand(a**k * Z**((a - 1) * (k + 1)) * m - sigma(a)**(k + 1) * d) == 0,
@@ -87,6 +36,7 @@ def verify(scheme: SchemeEntry, certificate: dict) -> tuple[Extraction, dict[sym
     return generic, special
 
 
+@kind("factorization")
 def compare(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome:
     generic, special = verify(scheme, certificate)
     at = claim.published.get("at")

@@ -21,10 +21,11 @@ from fractions import Fraction
 import flint
 
 from ..difference import difference, not_stable, word_product
-from ..exact import Algebraic, fq, q
+from ..exact import Algebraic, fq, q, sign
 from ..outcome import Outcome, require
+from ..scheme import rebuild, verify_mask
 from ..transcription import Claim, SchemeEntry
-from . import criterion, smoothness, structure
+from . import criterion, kind, smoothness
 
 
 def _instances(claim: Claim, entries: list[dict], keys: tuple[str, ...]) -> None:
@@ -36,7 +37,7 @@ def _instances(claim: Claim, entries: list[dict], keys: tuple[str, ...]) -> None
 def criterion_at(scheme: SchemeEntry, value: Fraction, level: int) -> bool:
     """Step 4 at level ``level`` at one rational parameter value (local matrices from the mask)."""
     charpolys = []
-    for m in structure.rebuild(scheme):
+    for m in rebuild(scheme):
         n = len(m)
         charpolys.append(flint.fmpq_mat(n, n, [fq(q(e.eval(q(str(value)))) if not e.is_zero else 0)
                                                for row in m for e in row]).charpoly())
@@ -58,13 +59,14 @@ def verify_witness(scheme: SchemeEntry, level: int, witness: dict) -> str:
             f"so the JSR is >= 1 and the scheme is not C^{level}")
 
 
+@kind("sufficiency")
 def compare_sufficiency(claim: Claim, schemes: dict[str, SchemeEntry], certificate: dict) -> Outcome:
     entries = certificate["instances"]
     _instances(claim, entries, ("scheme", "level"))
     found, searched, unstable = [], [], []
     for entry in entries:
         scheme, level = schemes[entry["scheme"]], int(entry["level"])
-        structure.verify_mask(entry, scheme)
+        verify_mask(entry, scheme)
         s = entry["search"]
         searched.append(f"{scheme.key} C^{level}: {s['values']} values in {s['cells']} cell(s) of the criterion, "
                         f"the criterion holding at {s['criterion_holds']}, words up to length {s['word_length']}")
@@ -85,19 +87,15 @@ def compare_sufficiency(claim: Claim, schemes: dict[str, SchemeEntry], certifica
     return Outcome("open", "holds" if published else "fails", "undecided", None, None, note)
 
 
-def _sign(value: flint.fmpq) -> int:
-    return (value > 0) - (value < 0)
-
-
 def difference_sign(number: Algebraic, r: Fraction) -> int:
     """The sign of ``number - r``, exactly (an irreducible polynomial of degree >= 2 has no rational
     root, and ``number`` is the only root in its isolating interval)."""
     rf = fq(q(str(r)))
     if number.rational is not None:
-        return _sign(number.rational - rf)
+        return sign(number.rational - rf)
     if rf <= number.lo or rf >= number.hi:
         return 1 if rf <= number.lo else -1
-    return 1 if _sign(number.poly(rf)) == _sign(number.poly(number.lo)) else -1
+    return 1 if sign(number.poly(rf)) == sign(number.poly(number.lo)) else -1
 
 
 def inside(components: list, lo: Fraction, hi: Fraction) -> bool:
@@ -111,6 +109,7 @@ def inside(components: list, lo: Fraction, hi: Fraction) -> bool:
     return False
 
 
+@kind("necessity", references=("criterion", "continuity"))
 def compare_necessity(claim: Claim, schemes: dict[str, SchemeEntry], certificate: dict) -> Outcome:
     entries = certificate["instances"]
     _instances(claim, entries, ("scheme", "level", "criterion", "continuity"))

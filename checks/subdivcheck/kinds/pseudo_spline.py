@@ -12,11 +12,13 @@ from dataclasses import replace
 
 import sympy
 
+from ..algebra import sparse
 from ..expr import ParseError, parse, to_sympy
 from ..outcome import Outcome, decide_text, require, show
 from ..values import structured
 from ..transcription import Claim, SchemeEntry, TranscriptionError, expression
-from .symbol import analyse_row, laurent_low, sparse
+from . import kind
+from .symbol import analyse_row, laurent_low
 
 Z, XI = sympy.Symbol("z"), sympy.Symbol("xi")
 C, S, M, L, J = (sympy.Symbol(n) for n in ("C", "S", "m", "l", "j"))
@@ -60,9 +62,11 @@ def _no_square_root() -> str:
             "so no Laurent polynomial (no finite mask) satisfies it")
 
 
+@kind("pseudo_spline")
 def compare(claim: Claim, scheme: SchemeEntry | None, certificate: dict) -> Outcome:
     mode = str(claim.options.get("mode"))
     require(certificate.get("mode") == mode, "mode differs")
+    require(scheme is not None or certificate.get("arity") == 2, "arity differs (Definition 2: binary schemes)")
     where = f"{claim.id}: published"
     if mode == "substitution":
         checks, derived = [], {}

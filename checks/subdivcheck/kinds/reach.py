@@ -11,9 +11,10 @@ from __future__ import annotations
 
 from ..outcome import Outcome, require
 from ..transcription import Claim, SchemeEntry
-from . import method, smoothness
+from . import kind, method, smoothness
 
 
+@kind("max_continuity")
 def compare(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome:
     reached = method.verify_max_level(scheme, certificate["criterion"])
     top = reached["top"]

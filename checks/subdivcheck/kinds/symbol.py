@@ -14,59 +14,18 @@ from functools import lru_cache
 import sympy
 
 from .. import exact
+from ..algebra import check_solution, refinement_degree, same, sigma_multiplicity, sparse
 from ..expr import ParseError, parse, to_sympy
 from ..outcome import Outcome, decide_text, prose, require, show
+from ..scheme import base_expr, verify_symbol_mask  # noqa: F401  (base_expr: kinds/row_smoothness.py)
 from ..values import structured
 from ..transcription import Claim, SchemeEntry, TranscriptionError, expression
+from . import kind
 
 Z = sympy.Symbol("z")
 
 
-# ------------------------------------------------------------------ sparse polynomials
-
-def sparse(data: dict) -> sympy.Expr:
-    """Decode ``{"vars": [...], "terms": [[[e...], "c"], ...]}`` (negative exponents allowed)."""
-    try:
-        gens = [sympy.Symbol(v) for v in data["vars"]]
-        total = sympy.Integer(0)
-        for exponents, c in data["terms"]:
-            if len(exponents) != len(gens):
-                raise ValueError("exponent vector of the wrong length")
-            total += exact.q(c) * sympy.prod([g**int(e) for g, e in zip(gens, exponents)])
-        return sympy.expand(total)
-    except (KeyError, TypeError, ValueError, ParseError) as error:
-        raise exact.CertificateError(f"malformed sparse polynomial {data!r}: {error}") from None
-
-
-def same(a: sympy.Expr, b: sympy.Expr) -> bool:
-    return sympy.expand(a - b) == 0
-
-
 # ------------------------------------------------------------------ schemes
-
-def base_expr(scheme: SchemeEntry) -> sympy.Expr:
-    if scheme.family:
-        f = scheme.family
-        j = sympy.Symbol(f["index"])
-        return f["factor"] * Z**(f["shift"] * j) * f["base"]**j
-    return sympy.expand(sum(c.as_expr() * Z**n for n, c in scheme.mask.items()))
-
-
-def verify_symbol_mask(certificate: dict, scheme: SchemeEntry) -> None:
-    require(certificate.get("arity") == scheme.arity, "arity differs from the transcription")
-    mask = certificate.get("mask")
-    if scheme.family:
-        require(isinstance(mask, dict) and mask.get("family") == scheme.family["index"],
-                "the certificate's family index differs")
-        j = sympy.Symbol(scheme.family["index"])
-        a = base_expr(scheme)
-        require(len(mask.get("samples", {})) >= 2, "too few samples of the family")
-        for value, data in mask["samples"].items():
-            require(same(sympy.expand(sympy.powsimp(a.subs(j, int(value)))), sparse(data)),
-                    f"the family at {j} = {value} differs from the transcription")
-        return
-    require(same(sparse(mask), base_expr(scheme)), "the certificate's mask is not the symbol of the transcription")
-
 
 def perturbation(order: int) -> sympy.Expr:
     return 1 + sum(sympy.Symbol(f"alpha{k}") * (Z**-k + Z**k - 2) for k in range(1, order + 1))
@@ -122,16 +81,10 @@ def laurent_low(p: sympy.Expr) -> int:
 
 
 def refinement(s: sympy.Expr, arity: int, tau: sympy.Expr, limit: int = 16) -> tuple[int, list]:
+    """``refinement_degree`` of the Laurent polynomial ``s`` (as a mask)."""
     coefficients = sympy.Poly(sympy.expand(s * Z**(-laurent_low(s))), Z).all_coeffs()[::-1]
     low = laurent_low(s)
-    mask = {low + i: c for i, c in enumerate(coefficients) if c != 0}
-    for e in range(limit):
-        defects = [sympy.expand(sum(c * sympy.Integer((r - n) // arity)**e for n, c in mask.items()
-                                    if (r - n) % arity == 0) - ((r - tau) / sympy.Integer(arity))**e)
-                   for r in range(arity)]
-        if any(d != 0 for d in defects):
-            return e - 1, defects
-    raise exact.CertificateError("refinement limit reached")
+    return refinement_degree({low + i: c for i, c in enumerate(coefficients) if c != 0}, arity, tau, limit - 1)
 
 
 # ------------------------------------------------------------------ table rows
@@ -150,33 +103,39 @@ def analyse_row(scheme: SchemeEntry, certificate: dict) -> dict:
     return _ROWS[key]
 
 
-def solve_row(scheme: SchemeEntry, order: int, target: int) -> tuple[sympy.Expr, list, list, list[dict]]:
-    """The perturbation ``b`` of ``order``, the unknowns ``alpha_1..alpha_(target-1)/2``, the
-    reproduction conditions ``S(1) = a``, ``S^(n)(1) = 0`` (``n = 1..target``, primal) of
-    ``S = a(z) b(z)`` and sympy's solutions of them."""
+def row_system(scheme: SchemeEntry, order: int, target: int) -> tuple[sympy.Expr, list[sympy.Symbol], list[sympy.Expr]]:
+    """The perturbation ``b`` of ``order``, the unknowns ``alpha_1..alpha_(target-1)/2`` and the
+    reproduction conditions ``S(1) - a``, ``S^(n)(1)`` (``n = 1..target``, primal) of ``S = a(z) b(z)``
+    (Lemma 1), linear in the unknowns."""
     b = perturbation(order)
     unknowns = [sympy.Symbol(f"alpha{k}") for k in range(1, min((target - 1) // 2, order) + 1)]
     eqs = derivatives(scheme, b, target + 1)
     eqs[0] -= scheme.arity
-    return b, unknowns, eqs, sympy.solve(eqs, unknowns, dict=True)
+    return b, unknowns, eqs
+
+
+def row_solution(scheme: SchemeEntry, order: int, target: int,
+                 certificate: dict) -> tuple[sympy.Expr, list[sympy.Symbol], dict, list[sympy.Expr]]:
+    """``b``, the unknowns, the certificate's values ``alphas`` for them (unique: ``check_solution`` on
+    its ``pivots``) and the residuals of every reproduction condition at them (all zero iff solvable)."""
+    b, unknowns, eqs = row_system(scheme, order, target)
+    require(sorted(certificate["alphas"]) == sorted(map(str, unknowns)), "the values of the unknowns differ")
+    solution = {u: sparse(certificate["alphas"][str(u)]) for u in unknowns}
+    return b, unknowns, solution, check_solution(eqs, unknowns, solution, certificate["pivots"])
 
 
 def _analyse_row(scheme: SchemeEntry, certificate: dict) -> dict:
     order, target = int(certificate["perturbation"]), int(certificate["target"])
-    b, unknowns, eqs, solution = solve_row(scheme, order, target)
+    b, unknowns, solution, residuals = row_solution(scheme, order, target, certificate)
     require(certificate["unknowns"] == [str(u) for u in unknowns], "unknowns differ")
     result = {"order": order, "target": target, "unknowns": unknowns, "b": b}
-    require(certificate["solvable"] == bool(solution), "solvability differs")
-    if not solution:
-        sub = sympy.solve(eqs[:len(unknowns) + 2], unknowns, dict=True) or [{}]
-        left = [sympy.factor(sympy.expand(e.subs(sub[0]))) for e in eqs]
-        result.update(solvable=False, obstruction=[e for e in left if e != 0])
-        claimed = [sympy.factor(sparse(p)) for p in certificate["obstruction"]]
-        require(bool(claimed) and all(c != 0 for c in claimed), "the obstruction is missing")
+    left = [r for r in residuals if r != 0]
+    require(certificate["solvable"] == (not left), "solvability differs")
+    require(len(certificate["obstruction"]) == len(left) and
+            all(same(sparse(c), r) for c, r in zip(certificate["obstruction"], left)), "the obstruction differs")
+    if left:
+        result.update(solvable=False, obstruction=[sympy.factor(r) for r in left])
         return result
-    solution = {u: sympy.expand(v) for u, v in solution[0].items()}
-    for u in unknowns:
-        require(same(sparse(certificate["alphas"][str(u)]), solution[u]), f"{u} differs")
     bs = sympy.expand(b.subs(solution))
     d = derivatives(scheme, bs, 16)
     require(same(sparse(certificate["S1"]), d[0]) and same(sparse(certificate["tau"]), d[1] / scheme.arity),
@@ -186,6 +145,12 @@ def _analyse_row(scheme: SchemeEntry, certificate: dict) -> dict:
     require(same(sparse(certificate["reproduction"]["next"][0]), d[r + 1]), "next reproduction defect differs")
     result.update(solvable=True, alphas=solution, cofactor=bs, order_at_1=r, derivatives=d)
     if scheme.family:
+        f = scheme.family
+        require(same(sparse(certificate["cofactor"]), bs), "the cofactor b(z) with the solved parameters differs")
+        exponents = [int(t.as_coeff_exponent(Z)[1]) for t in sympy.Add.make_args(sympy.expand(f["base"]))]
+        require([[exact.q(x) for x in end] for end in certificate["support"]]
+                == [[f["shift"] + min(exponents), -order], [f["shift"] + max(exponents), order]],
+                "support differs (per index j and constant)")
         m, nxt = multiplicity_at(sympy.expand(bs * Z**order), -1)
         g = certificate["generation"]
         require(g["per_index"] == 1 and g["offset"] == m - 1, "generation degree differs")
@@ -193,9 +158,11 @@ def _analyse_row(scheme: SchemeEntry, certificate: dict) -> dict:
         result.update(generation_offset=m - 1, degree=r)
         return result
     s = sympy.expand(base_expr(scheme) * bs)
+    require(same(sparse(certificate["symbol"]), s), "the symbol S with the solved parameters differs")
     low = laurent_low(s)
     m, nxt = multiplicity_at(sympy.expand(s * Z**(-low)), -1)
-    require(certificate["generation"]["offset"] == m - 1, "generation degree differs")
+    require(certificate["generation"]["offset"] == m - 1 and certificate["generation"]["per_index"] == 0,
+            "generation degree differs")
     require(same(sparse(certificate["generation"]["next"][0]), nxt), "generation defect differs")
     dr, defects = refinement(s, scheme.arity, sympy.Integer(0))
     require(certificate["refinement"]["degree"] == dr, "refinement degree differs")
@@ -214,10 +181,9 @@ def _analyse_row(scheme: SchemeEntry, certificate: dict) -> dict:
         for c in conditions:
             common = sympy.gcd(common, c)
         if common.free_symbols:
-            for value in sympy.Poly(common, free[0]).real_roots():
-                if value.is_Rational:
-                    special = sympy.expand(s.subs(free[0], value))
-                    rises[value] = refinement(special, scheme.arity, sympy.Integer(0))[0]
+            for value in exact.rational_roots(exact.flint_poly(sympy.Poly(common, free[0]))):
+                value = exact.q(str(value))
+                rises[value] = refinement(sympy.expand(s.subs(free[0], value)), scheme.arity, sympy.Integer(0))[0]
     require({exact.q(e["value"]): e["degree"] for e in certificate["rise"]} == rises, "special values differ")
     result.update(symbol=s, generation=m - 1, degree=generic, refinement=dr, symmetric=symmetric,
                   support=(low, -laurent_low(sympy.expand(s.subs(Z, 1 / Z)))), rises=rises, free=free)
@@ -241,6 +207,7 @@ def _published_symbol(claim: Claim, scheme: SchemeEntry, row: dict) -> sympy.Exp
     return value.subs(row["alphas"])  # solved parameters used as abbreviations in the printed cell
 
 
+@kind("table_row")
 def compare_row(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome:
     row = analyse_row(scheme, certificate)
     part = str(claim.options.get("part", "symbol"))
@@ -331,19 +298,29 @@ def compare_row(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome
 
 # ------------------------------------------------------------------ base symbols
 
+@kind("base_symbol")
 def compare_base(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome:
-    d = derivatives(scheme, sympy.Integer(1), 6)
+    more = derivatives(scheme, sympy.Integer(1), 16)
+    d = more[:6]
     require(all(same(sparse(c), v) for c, v in zip(certificate["derivatives"], d)), "derivatives a^(k)(1) differ")
+    r = next(k - 1 for k in range(1, 16) if more[k] != 0)
+    require(certificate["reproduction"]["order"] == r and len(certificate["reproduction"]["next"]) == 1
+            and same(sparse(certificate["reproduction"]["next"][0]), more[r + 1]), "order of a - 2 at 1 differs")
     if scheme.family:
-        m, _ = multiplicity_at(sympy.Integer(1), -1)
+        m, nxt = multiplicity_at(sympy.Integer(1), -1)
         generation = sympy.Symbol(scheme.family["index"]) * certificate["generation"]["per_index"] + m - 1
         require(certificate["generation"]["per_index"] == 1 and certificate["generation"]["offset"] == m - 1,
                 "generation degree differs")
     else:
         a = base_expr(scheme)
-        m, _ = multiplicity_at(sympy.expand(a * Z**(-laurent_low(a))), -1)
-        require(certificate["generation"]["offset"] == m - 1, "generation degree differs")
+        m, nxt = multiplicity_at(sympy.expand(a * Z**(-laurent_low(a))), -1)
+        require(certificate["generation"]["offset"] == m - 1 and certificate["generation"]["per_index"] == 0,
+                "generation degree differs")
+        require(certificate["refinement"]["degree"] == refinement(a, scheme.arity, sympy.Integer(0))[0],
+                "refinement degree differs")
         generation = sympy.Integer(m - 1)
+    require(len(certificate["generation"]["next"]) == 1 and same(sparse(certificate["generation"]["next"][0]), nxt),
+            "generation defect differs")
     values = {sympy.Symbol(f"A{k}"): v for k, v in enumerate(d)}
     symbols = {f"A{k}" for k in range(6)} | set(scheme.parameters)
     failed = []
@@ -370,17 +347,13 @@ def _equation(text: str, symbols: set[str], where: str) -> tuple[sympy.Expr, sym
 
 # ------------------------------------------------------------------ lemmas
 
+@kind("lemma")
 def compare_lemma(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome:
     lemma = str(claim.options.get("lemma"))
     require(certificate.get("lemma") == lemma, "lemma differs")
     a = base_expr(scheme)
-    low = laurent_low(a)
-    s = sum(Z**i for i in range(scheme.arity))
-    poly = sympy.Poly(sympy.expand(a * Z**(-low)), Z)
-    gen = 0
-    while poly.rem(sympy.Poly(s, Z)).is_zero:
-        poly, gen = poly.quo(sympy.Poly(s, Z)), gen + 1
-    generation = gen - 1
+    require(same(sparse(certificate["symbol"]), a), "the example's symbol differs from the transcription")
+    generation = sigma_multiplicity(a, scheme.arity)[0] - 1
     require(certificate["generation"] == generation, "generation degree differs")
     if lemma == "def1":
         one = a.subs(Z, 1)
