@@ -7,7 +7,7 @@ import sys
 from pathlib import Path
 
 from subdivlib import encode
-from subdivlib.analyze import analyze, scheme_from_mask, scheme_from_rules
+from subdivlib.analyze import analyze, analyze_region, scheme_from_mask, scheme_from_rules
 from subdivlib.definitions import DefinitionError
 from subdivlib.smoothness import Limits
 
@@ -22,6 +22,7 @@ parser.add_argument("--max-level", type=int, default=6)
 parser.add_argument("--word-length", type=int, default=Limits.word_length)
 parser.add_argument("--polytopes", type=int, default=Limits.max_polytopes)
 parser.add_argument("--scan-points", type=int, default=Limits.scan_points)
+parser.add_argument("--box")
 args = parser.parse_args()
 try:
     if args.rules is not None:
@@ -29,7 +30,19 @@ try:
     else:
         scheme = scheme_from_mask(args.arity, (args.mask or "").split(","), args.center, args.param)
     limits = Limits(scan_points=args.scan_points, word_length=args.word_length, max_polytopes=args.polytopes)
-    body = analyze(scheme, limits, args.max_level)
+    if scheme.ring.ngens() == 2:
+        box = None
+        if args.box is not None:
+            from subdivlib.expression import parse_expression
+            ends = [parse_expression(v, QQ, "--box") for v in args.box.split(",")]
+            if len(ends) != 4:
+                raise DefinitionError("--box: four numbers x_lo,x_hi,y_lo,y_hi")
+            if ends[1] <= ends[0] or ends[3] <= ends[2]:
+                raise DefinitionError(f"--box: the box {args.box} has zero area")
+            box = [ends[:2], ends[2:]]
+        body = analyze_region(scheme, box)
+    else:
+        body = analyze(scheme, limits, args.max_level)
 except DefinitionError as error:
     print(f"analyze: {error}", file=sys.stderr)
     sys.exit(2)

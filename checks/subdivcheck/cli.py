@@ -20,7 +20,7 @@ import tempfile
 from pathlib import Path
 from typing import Any
 
-from . import analysis
+from . import analysis, figures_region, region
 from .exact import CertificateError
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -34,7 +34,9 @@ def _parser() -> argparse.ArgumentParser:
     source.add_argument("--mask", help='coefficients "c0,c1,..." (rationals; polynomials in the --param)')
     source.add_argument("--rules", type=Path, help="a TOML file with arity, parameter and rules (transcription format)")
     a.add_argument("--arity", type=int, help="the arity a >= 2 (with --mask)")
-    a.add_argument("--param", help="the name of the parameter in the coefficients")
+    a.add_argument("--param", help="the name of the parameter in the coefficients, or two names a,b (a region)")
+    a.add_argument("--box", help="with two parameters: the studied box x_lo,x_hi,y_lo,y_hi (default: searched)")
+    a.add_argument("--plot", type=Path, help="with two parameters: write the region's figure (.pdf or .png)")
     a.add_argument("--center", type=int, help="the index of the mask's centre (default: the middle entry)")
     a.add_argument("--json", action="store_true", help="print the answers as JSON")
     a.add_argument("--certificate", type=Path, help="write the certificate to this file")
@@ -49,11 +51,12 @@ def _parser() -> argparse.ArgumentParser:
 
 
 def _joined(argv: list[str]) -> list[str]:
-    """``--mask -1/16,0,...`` as ``--mask=-1/16,0,...`` (argparse takes a leading minus for an option)."""
+    """``--mask -1/16,0,...`` as ``--mask=-1/16,0,...`` (argparse takes a leading minus for an option);
+    the same for ``--box``."""
     out, i = [], 0
     while i < len(argv):
-        if argv[i] == "--mask" and i + 1 < len(argv):
-            out.append(f"--mask={argv[i + 1]}")
+        if argv[i] in ("--mask", "--box") and i + 1 < len(argv):
+            out.append(f"{argv[i]}={argv[i + 1]}")
             i += 2
         else:
             out.append(argv[i])
@@ -80,6 +83,8 @@ def _prove(args: argparse.Namespace, out: Path) -> int:
             command += ["--param", args.param]
         if args.center is not None:
             command += ["--center", str(args.center)]
+        if args.box is not None:
+            command += [f"--box={args.box}"]
     env = {**os.environ, "DOT_SAGE": os.environ.get("DOT_SAGE", str(ROOT / ".sage"))}
     return subprocess.run(command, env=env).returncode
 
@@ -93,7 +98,10 @@ def _load(path: Path) -> dict:
 
 def _verified(path: Path) -> dict[str, Any]:
     try:
-        return analysis.answers(analysis.verify(_load(path)))
+        certificate = _load(path)
+        if isinstance(certificate, dict) and certificate.get("format") == region.ANALYSIS_FORMAT:
+            return region.analysis_answers(certificate)
+        return analysis.answers(analysis.verify(certificate))
     except (CertificateError, KeyError, TypeError, ValueError, IndexError, AttributeError) as error:
         raise CertificateError(f"{path}: the certificate does not verify: {error}") from None
 
@@ -137,7 +145,22 @@ def _end(value: Any, infinite: str) -> str:
 
 
 def _print(answers: dict[str, Any], as_json: bool) -> None:
-    print(json.dumps(answers, indent=1, sort_keys=True) if as_json else summary(answers))
+    text = region.summary(answers) if "region" in answers else summary(answers)
+    print(json.dumps(answers, indent=1, sort_keys=True) if as_json else text)
+
+
+def _plot(path: Path, answers: dict[str, Any], certificate: Path) -> None:
+    """The two-parameter figure, as PDF or (by the extension) PNG."""
+    entry = {"id": "the given mask", "region": answers["region"]}
+    cert = _load(certificate)
+    if path.suffix.lower() == ".pdf":
+        figures_region.write_region_pdf(entry, cert, path)
+        return
+    with tempfile.TemporaryDirectory(prefix="subdivcheck-plot-") as tmp:
+        pdf = Path(tmp) / "region.pdf"
+        figures_region.write_region_pdf(entry, cert, pdf)
+        subprocess.run(["pdftoppm", "-png", "-r", "200", "-singlefile", str(pdf), str(Path(tmp) / "region")], check=True)
+        shutil.copyfile(Path(tmp) / "region.png", path)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -148,6 +171,8 @@ def main(argv: list[str] | None = None) -> int:
         except CertificateError as error:
             return _fail(str(error), 1)
         return 0
+    if args.plot is not None and (args.plot.suffix.lower() not in (".pdf", ".png") or "," not in (args.param or "")):
+        return _fail("--plot: needs two parameters (--param a,b) and a .pdf or .png file name", 2)
     with tempfile.TemporaryDirectory(prefix="subdivcheck-") as tmp:
         out = Path(tmp) / "analysis.json"
         try:
@@ -163,6 +188,8 @@ def main(argv: list[str] | None = None) -> int:
         if args.certificate is not None:
             args.certificate.parent.mkdir(parents=True, exist_ok=True)
             shutil.copyfile(out, args.certificate)
+        if args.plot is not None:
+            _plot(args.plot, answers, out)
     _print(answers, args.json)
     return 0
 

@@ -27,6 +27,7 @@ from dataclasses import dataclass, field
 from fractions import Fraction
 from typing import Any
 
+from . import figures_region
 from . import report_certs as C
 from . import report_tex as T
 
@@ -929,6 +930,18 @@ def make(data: dict[str, Any], certs: dict[str, dict[str, Any]]) -> tuple[list[F
 
 
 def region_figures(claim: dict[str, Any], cert: dict[str, Any] | None) -> list[Figure]:
-    """The figures of one claim's two-parameter ``region`` (the plane regions of a Sun & Qi row
-    where the scheme is C^k, per level): the hook for issue 13's figure, none until it lands."""
-    return []
+    """The figure of one claim's two-parameter ``region`` (``figures_region.region_figure``)."""
+    if cert is None or "region" not in cert:
+        return []
+    region = claim["region"]
+    p, q = region["parameters"]
+    best = region.get("smoothest")
+    tail = ("" if best is None else
+            rf" The circle marks the smoothest member found, $({best['point'][0]}, {best['point'][1]})$, "
+            rf"$C^{{{best['class']}}}$ with H\"older exponent in $[{best['holder_lower']}, {best['holder_upper']}]$.")
+    caption = (rf"The plane of ${C.param_tex(p)}, {C.param_tex(q)}$ of \claimref{{{claim['id']}}}: cells certified "
+               rf"$C^0$ to $C^3$ (light to dark blue), where $C^0$ fails (red), undecided (white); black: the "
+               rf"algebraic curves $g_w = 0$ of the failing products; dashed: the axis slices.{tail} "
+               rf"Drawn from {cert_names([claim.get('certificate')])}.")
+    return [Figure(f"fig:region:{place_name(claim['id'])}", [claim["id"]], figures_region.region_figure(claim, cert),
+                   caption, f"The certified regions of {T.code(place_name(claim['id']))}")]

@@ -22,7 +22,7 @@ from typing import Any
 import tomllib
 from sage.all__sagemath_modules import QQ, PolynomialRing
 
-from . import encode, smoothness
+from . import encode, region, smoothness
 from .definitions import DefinitionError, scheme_definition
 from .derive import Analysis, criterion_body, criterion_cells
 from .expression import parse_expression
@@ -31,6 +31,7 @@ from .reproduction_symbol import Symbol, multiplicity, refinement, reproduction_
 from .scheme import Scheme
 
 FORMAT = "subdivcheck-analysis/1"
+REGION_FORMAT = "subdivcheck-region/1"
 
 
 def scheme_from_mask(arity: int, coefficients: list[str], center: int | None, parameter: str | None) -> Scheme:
@@ -39,10 +40,12 @@ def scheme_from_mask(arity: int, coefficients: list[str], center: int | None, pa
         raise DefinitionError(f"--arity: the arity must be at least 2, not {arity}")
     if not coefficients or all(not c.strip() for c in coefficients):
         raise DefinitionError("--mask: the mask is empty")
-    name = parameter or "t"
-    if name == "z":
-        raise DefinitionError("--param: the parameter cannot be called z")
-    ring = PolynomialRing(QQ, name)
+    names = [n.strip() for n in (parameter or "t").split(",")]
+    if len(names) > 2:
+        raise DefinitionError(f"--param: at most two parameters, not {len(names)} ({parameter})")
+    if "z" in names or not all(n.isidentifier() for n in names) or len(set(names)) < len(names):
+        raise DefinitionError(f"--param: {parameter!r} is not one or two distinct names other than z")
+    ring = PolynomialRing(QQ, names[0]) if len(names) == 1 else PolynomialRing(QQ, names)
     values = []
     for index, text in enumerate(coefficients):
         where = f"--mask: entry {index}"
@@ -83,9 +86,23 @@ def _checked(scheme: Scheme, parameter: str | None) -> Scheme:
     if total != scheme.arity:
         raise DefinitionError(f"the mask sums to {total}, not to the arity {scheme.arity} "
                               f"(a stationary scheme's rules must reproduce constants)")
-    if parameter is not None and all(c.degree() <= 0 for c in scheme.mask.values()):
-        raise DefinitionError(f"--param: the parameter {parameter} does not occur in the mask")
+    several = scheme.ring.ngens() > 1
+    for g in scheme.ring.gens() if parameter is not None else ():
+        if all((c.degree(g) if several else c.degree()) <= 0 for c in scheme.mask.values()):
+            raise DefinitionError(f"--param: the parameter {g} does not occur in the mask")
     return scheme
+
+
+def analyze_region(scheme: Scheme, box: list[list[Any]] | None) -> dict:
+    """The certificate of a mask in two parameters: the region of ``region.region`` (checks/FORMAT.md,
+    "Two-parameter regions")."""
+    _progress("two parameters: certifying the C^0..C^3 regions of the plane")
+    names = [str(g) for g in scheme.ring.gens()]
+    terms = sorted([[int(n)] + [int(e) for e in exps], encode.rational(c)]
+                   for n, p in scheme.mask.items() for exps, c in p.dict().items() if c != 0)
+    return {"format": REGION_FORMAT, "arity": scheme.arity, "parameters": names,
+            "mask": {"vars": ["z"] + names, "terms": terms},
+            "region": region.region(scheme, box=box)}
 
 
 def _progress(message: str) -> None:

@@ -15,7 +15,7 @@ from typing import Any
 
 from sage.all__sagemath_modules import QQ, PolynomialRing
 
-from . import background, encode, leibniz, pseudo_spline, smoothness
+from . import background, encode, leibniz, pseudo_spline, region, smoothness
 from .definitions import Definitions, DefinitionError, Question, load_definitions
 from .derive import Analysis, criterion_cells, precision_certificate
 from .scheme import Scheme
@@ -332,6 +332,38 @@ def slice_jobs(question: Question, row: tuple[list[str], list]) -> list[tuple[Sc
     return [(scheme, k) for *_, scheme in slices for k in levels]
 
 
+def region_scheme(question: Question, base: Base) -> Scheme | None:
+    """The row as a scheme over ``QQ[p1, p2]`` when it has exactly two free parameters and a finite
+    mask (a family row in ``j`` is decided once, as the printed table it equals at the paper's ``j``)."""
+    order, target = int(question.options["perturbation"]), int(question.options["target"])
+    S, names, unknowns, solution, _ = solved_row(base, order, target)
+    if solution is None or base.family:
+        return None
+    T = S.substitute(solution)
+    free = [n for n in names if T.ring(n) not in unknowns]
+    if len(free) != 2:
+        return None
+    ring = PolynomialRing(QQ, free)
+    return Scheme(question.scheme, question.id, base.definition.arity, ring, {n: ring(c) for n, c in T.mask.items()})
+
+
+def _region(scheme: Scheme) -> dict:
+    return region.region(scheme)
+
+
+def region_data(questions: list[Question], bases: dict[str, Base], workers: int) -> dict[str, dict]:
+    """The ``region`` of every row with two free parameters (``region.region``), ``workers`` rows at a
+    time (the certificates do not depend on the number of workers)."""
+    schemes = {q.id: region_scheme(q, bases[q.scheme]) for q in questions if q.kind == "row_continuity"}
+    ids = sorted(k for k, s in schemes.items() if s is not None)
+    if workers > 1 and len(ids) > 1:
+        with multiprocessing.get_context("fork").Pool(workers) as pool:
+            bodies = pool.map(_region, [schemes[k] for k in ids], chunksize=1)
+    else:
+        bodies = [_region(schemes[k]) for k in ids]
+    return dict(zip(ids, bodies))
+
+
 def continuity_data(question: Question, row: tuple[list[str], list], certificates: dict[tuple, dict]) -> dict:
     """Convergence (``C^level``) of the schemes of a table row whose free parameters are called
     arbitrary. The region in several parameters is not described: the exact criterion
@@ -387,6 +419,7 @@ def derive(transcription: Path, out_dir: Path) -> int:
             raise
         raise DefinitionError(f"{transcription}: a row_continuity claim: {error}") from None
     certificates = slice_certificates(jobs, min(2, os.cpu_count() or 1))
+    regions = region_data(definitions.questions, bases, min(2, os.cpu_count() or 1))
     done = encode.progress(f"{definitions.paper}: claims", len(definitions.questions))
     with encode.staged(out_dir, definitions.paper) as staging:
         for q in definitions.questions:
@@ -407,6 +440,8 @@ def derive(transcription: Path, out_dir: Path) -> int:
                     body = lemma_data(q, base)
                 elif q.kind == "row_continuity":
                     body = continuity_data(q, rows[q.id], certificates)
+                    if q.id in regions:
+                        body["region"] = regions[q.id]
                 elif q.kind == "bspline":  # Riesenfeld (the introduction): checks/subdivcheck/kinds/background.py
                     body = background.bspline_data(q)
                 elif q.kind == "precision":  # e.g. the pseudo-splines of the introduction

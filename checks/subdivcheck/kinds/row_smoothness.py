@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import sympy
 
+from .. import region
 from ..exact import CertificateError
 from ..outcome import Outcome, require
 from ..transcription import Claim, SchemeEntry, laurent_terms
@@ -102,17 +103,43 @@ def compare(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome:
             lo, hi = smoothness.published_end(lo_node), smoothness.published_end(hi_node)
             refutations += [f"{name}: {r}" for r in smoothness.refutations_in(facts, parameter.name, lo, hi)]
     derived_text = "; ".join(derived)
+    plane = verify_region(scheme, s, free, certificate["region"]) if "region" in certificate else None
+    beyond = (region_text(plane) if plane is not None
+              else "The region in several parameters is not described beyond these slices.")
     if refutations:
         verdict = "refuted"
         note = (f"Lemma 3 is stated for convergent schemes, so the row's reproduction presupposes C^{level} for "
                 f"the 'arbitrary' free parameters (an implied claim, not printed); it fails for some values: "
                 f"{refutations[0]}. By slice: "
-                f"{derived_text}. The region in several parameters is not described beyond these slices.")
+                f"{derived_text}. {beyond}")
     else:
         verdict = "open"
         note = (f"Nothing refuted on the slices, and an unbounded set cannot be covered by finitely many "
-                f"pieces: {derived_text}.")
+                f"pieces: {derived_text}." + (f" {beyond}" if plane is not None else ""))
     extra = {"slice_truths": truths} | ({"truth": truths[0]["levels"][0]} if len(truths) == 1 else {})
+    if plane is not None:
+        extra["region"] = plane
     if refutations:
         extra["counterexample"] = refutations[0]
     return Outcome(verdict, str(claim.published["set"]), derived_text, _set_tex(published), None, note, extra)
+
+
+def region_text(field: dict) -> str:
+    """One sentence on the certified region in the plane (the entry's ``region``)."""
+    (x0, x1), (y0, y1) = field["box"]
+    p, q = field["parameters"]
+    parts = [f"C^{k} certified on area {a['holds_area']}, refuted on {a['fails_area']}, undecided "
+             f"{a['undecided_area']} (of which {a['noncontractive_area']} not contractive)"
+             for k, a in field["levels"].items()]
+    best = field["smoothest"]
+    tail = "" if best is None else (f"; the smoothest member found, ({best['point'][0]}, {best['point'][1]}), is C^"
+                                    f"{best['class']} with Hoelder exponent in [{best['holder_lower']}, {best['holder_upper']}]")
+    return (f"In the plane of ({p}, {q}), within the box [{x0}, {x1}] x [{y0}, {y1}] (field region; C^k fails "
+            f"where C^0 does; where only the level-k difference scheme is shown not to contract, C^k is "
+            f"undecided, stable shifts not being certified): {'; '.join(parts)}{tail}.")
+
+
+def verify_region(scheme: SchemeEntry, s: sympy.Expr, free: list[sympy.Symbol], data: dict) -> dict:
+    """The row's two-parameter region and its smoothest member (``region.checked_field``)."""
+    require(len(free) == 2 and not scheme.family, "a region needs a row with two free parameters and a finite mask")
+    return region.checked_field(s, free, scheme.arity, data)

@@ -1,0 +1,58 @@
+"""Benchmark of the two-parameter regions (issue 13): derive time of every region (two worker
+processes, as ``make derive``) and the checker's re-verification time, with the areas per level.
+
+Run from the repository root with the project's Python (Sage, python-flint):
+    DOT_SAGE=.sage .venv/bin/python bench/region.py
+Targets: all regions within 3 minutes of derive time on 2 cores; re-verification within 5 s;
+at most 1 % of the box undecided at every level.
+"""
+from __future__ import annotations
+
+import json
+import sys
+import time
+from fractions import Fraction
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path[:0] = [str(ROOT / "sage"), str(ROOT / "checks")]
+
+from subdivlib import sunqi  # noqa: E402
+from subdivlib.definitions import load_definitions  # noqa: E402
+from subdivcheck.kinds import row_smoothness  # noqa: E402
+from subdivcheck.transcription import load  # noqa: E402
+
+PAPER = ROOT / "checks" / "papers" / "sun_qi2023.toml"
+
+
+def main() -> None:
+    definitions = load_definitions(PAPER)
+    bases = {key: sunqi.Base(d) for key, d in definitions.schemes.items()}
+    started = time.time()
+    regions = sunqi.region_data(definitions.questions, bases, 2)
+    derive = time.time() - started
+    transcription = load(PAPER)
+    check = 0.0
+    for claim_id, data in regions.items():
+        data = json.loads(json.dumps(sunqi._plain(data)))
+        claim = next(c for c in transcription.claims if c.id == claim_id)
+        scheme = transcription.schemes[claim.scheme]
+        s, free = row_smoothness.row_symbol(scheme, int(claim.options["perturbation"]), int(claim.options["target"]))
+        started = time.time()
+        field = row_smoothness.verify_region(scheme, s, free, data)
+        check += time.time() - started
+        (x0, x1), (y0, y1) = [[Fraction(v) for v in side] for side in data["box"]]
+        area = (x1 - x0) * (y1 - y0)
+        print(f"{claim_id}: box {field['box']}, cells "
+              f"{sum(len(lv['cells']) for lv in data['levels'])}, smoothest {field['smoothest']}")
+        for k, lv in enumerate(data["levels"]):
+            shares = {name: float(Fraction(v) / area) for name, v in lv["areas"].items()}
+            print(f"  C^{k}: holds {shares['holds']:.2%}, fails {shares['fails']:.2%}, "
+                  f"undecided {shares['undecided']:.2%} (of which not contractive "
+                  f"{shares['noncontractive']:.2%}; {len(lv['cells'])} cells, {len(lv['polytopes'])} polytopes, "
+                  f"{len(lv['words'])} words)")
+    print(f"derive {derive:.1f} s (target 180 s), check {check:.1f} s (target 5 s)")
+
+
+if __name__ == "__main__":
+    main()

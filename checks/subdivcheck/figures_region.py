@@ -1,0 +1,119 @@
+"""The figure of one two-parameter family (issue 13): the studied box, every certified cell coloured
+by the highest level it is certified for (C^0 .. C^3), the cells where C^0 fails, the undecided rest,
+the algebraic curves ``g = 0`` of the level-0 failing words (sign changes on a grid), the axis slices and the
+smoothest member. Drawn with TikZ from the verdict entry's ``region`` and the certificate's
+``region``; :func:`region_figure` gives the ``tikzpicture``, :func:`write_region_pdf` a PDF file.
+"""
+from __future__ import annotations
+
+import json
+import subprocess
+import tempfile
+from fractions import Fraction
+from pathlib import Path
+
+COLOURS = ("blue!15", "blue!35", "blue!60", "blue!85")  # C^0 .. C^3 certified
+FAILS, UNDECIDED = "red!25", "white"
+WIDTH, HEIGHT = 11.0, 7.0  # cm
+
+
+def _box(certificate_region: dict) -> list[list[Fraction]]:
+    return [[Fraction(v) for v in side] for side in certificate_region["box"]]
+
+
+def _cells(level: dict) -> list[tuple[int, int, int, str]]:
+    return [(int(d), int(i), int(j), t) for d, i, j, t, _ in (c.split() for c in level["cells"])]
+
+
+def _rect(box: list[list[Fraction]], d: int, i: int, j: int) -> tuple[float, float, float, float]:
+    (x0, x1), (y0, y1) = box
+    wx, wy = (x1 - x0) / 2**d, (y1 - y0) / 2**d
+    return float(x0 + i * wx), float(y0 + j * wy), float(x0 + (i + 1) * wx), float(y0 + (j + 1) * wy)
+
+
+def _polynomial(terms: list) -> list[tuple[int, int, float]]:
+    return [(int(i), int(j), float(Fraction(c))) for (i, j), c in terms]
+
+
+def _curve_points(terms: list, box: list[list[Fraction]], steps: int = 100) -> list[tuple[float, float]]:
+    """Midpoints of the grid edges where ``g`` changes sign (the curve ``g = 0``, for drawing only)."""
+    g = _polynomial(terms)
+    (x0, x1), (y0, y1) = [[float(v) for v in side] for side in box]
+    xs = [x0 + (x1 - x0) * k / steps for k in range(steps + 1)]
+    ys = [y0 + (y1 - y0) * k / steps for k in range(steps + 1)]
+    degree = max(j for _, j, _ in g)
+    grid = []
+    for x in xs:  # g(x, y) = sum_j c_j(x) y^j, then Horner in y
+        c = [0.0] * (degree + 1)
+        for i, j, v in g:
+            c[j] += v * x**i
+        row = []
+        for y in ys:
+            total = 0.0
+            for v in reversed(c):
+                total = total * y + v
+            row.append(total)
+        grid.append(row)
+    points = []
+    for a in range(steps + 1):
+        for b in range(steps + 1):
+            if a < steps and (grid[a][b] < 0) != (grid[a + 1][b] < 0):
+                points.append(((xs[a] + xs[a + 1]) / 2, ys[b]))
+            if b < steps and (grid[a][b] < 0) != (grid[a][b + 1] < 0):
+                points.append((xs[a], (ys[b] + ys[b + 1]) / 2))
+    return points
+
+
+def region_figure(entry: dict, certificate: dict) -> str:
+    """The ``tikzpicture`` of one family (``entry``: the verdict entry, ``certificate``: the row's
+    certificate; both carry ``region``)."""
+    cert = certificate["region"]
+    box = _box(cert)
+    (x0, x1), (y0, y1) = [[float(v) for v in side] for side in box]
+    sx, sy = WIDTH / (x1 - x0), HEIGHT / (y1 - y0)
+
+    def pt(x: float, y: float) -> str:
+        return f"({(x - x0) * sx:.2f},{(y - y0) * sy:.2f})"
+
+    lines = [r"\begin{tikzpicture}", rf"\fill[{UNDECIDED}] {pt(x0, y0)} rectangle {pt(x1, y1)};"]
+    for level in cert["levels"]:  # the higher levels are drawn over the lower: the highest certified shows
+        k = int(level["level"])
+        for d, i, j, t in _cells(level):
+            a, b, c, e = _rect(box, d, i, j)
+            if t == "h":
+                lines.append(rf"\fill[{COLOURS[k]}] {pt(a, b)} rectangle {pt(c, e)};")
+            elif t == "f":
+                lines.append(rf"\fill[{FAILS}] {pt(a, b)} rectangle {pt(c, e)};")
+    for word in {json.dumps(w["g"]): w for w in cert["levels"][0]["words"]}.values():  # the C^0 boundary
+        for x, y in _curve_points(word["g"], box):
+            lines.append(rf"\fill[black] {pt(x, y)} circle (0.15pt);")
+    if x0 < 0 < x1:
+        lines.append(rf"\draw[dashed] {pt(0, y0)} -- {pt(0, y1)};")
+    if y0 < 0 < y1:
+        lines.append(rf"\draw[dashed] {pt(x0, 0)} -- {pt(x1, 0)};")
+    best = cert.get("smoothest")
+    if best is not None:
+        x, y = (float(Fraction(v)) for v in best["point"])
+        lines.append(rf"\draw[thick] {pt(x, y)} circle (2pt) node[above right] {{\scriptsize smoothest}};")
+    p, q = cert["parameters"]
+    lines += [rf"\draw {pt(x0, y0)} rectangle {pt(x1, y1)};",
+              rf"\node[below] at {pt((x0 + x1) / 2, y0)} {{${_tex(p)}$ in [{x0:g}, {x1:g}]}};",
+              rf"\node[left, rotate=90, anchor=south] at {pt(x0, (y0 + y1) / 2)} {{${_tex(q)}$ in [{y0:g}, {y1:g}]}};",
+              r"\end{tikzpicture}"]
+    return "\n".join(lines) + "\n"
+
+
+def _tex(name: str) -> str:
+    head = name.rstrip("0123456789")
+    return rf"\{head}_{{{name[len(head):]}}}" if head == "alpha" and name != head else name
+
+
+def write_region_pdf(entry: dict, certificate: dict, path: Path) -> None:
+    """Typeset :func:`region_figure` alone into ``path`` (pdflatex, standalone class)."""
+    source = ("\\documentclass[border=4pt]{standalone}\n\\usepackage{tikz}\n\\begin{document}\n"
+              + region_figure(entry, certificate) + "\\end{document}\n")
+    with tempfile.TemporaryDirectory() as tmp:
+        (Path(tmp) / "region.tex").write_text(source, encoding="utf-8")
+        subprocess.run(["pdflatex", "-interaction=nonstopmode", "-halt-on-error", "region.tex"], cwd=tmp,
+                       check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        Path(path).write_bytes((Path(tmp) / "region.pdf").read_bytes())

@@ -1,0 +1,152 @@
+"""Two-parameter regions (issue 13): the committed certificate re-verifies, and each corrupted piece
+(a polytope corner, coefficient or basis, a failing product or cell, overlapping cells, an area, the
+box, the smoothest member) is caught by the check that names it; the figure is drawn from the
+certificate; the two-parameter analyzer rejects bad input with a message."""
+from __future__ import annotations
+
+import copy
+import json
+import os
+import subprocess
+import sys
+from fractions import Fraction
+
+import pytest
+
+from conftest import ROOT
+from subdivcheck.exact import CertificateError
+from subdivcheck.figures_region import region_figure
+from subdivcheck.kinds import row_smoothness
+from subdivcheck.transcription import load
+
+CLAIM = "sun_qi2023:table2.row3.continuity"
+
+
+@pytest.fixture(scope="module")
+def row() -> tuple:
+    transcription = load(ROOT / "checks" / "papers" / "sun_qi2023.toml")
+    claim = next(c for c in transcription.claims if c.id == CLAIM)
+    scheme = transcription.schemes[claim.scheme]
+    s, free = row_smoothness.row_symbol(scheme, int(claim.options["perturbation"]), int(claim.options["target"]))
+    certificate = json.loads((ROOT / "proofs" / "sun_qi2023" / "table2.row3.continuity.json").read_text())
+    return scheme, s, free, certificate
+
+
+def _level_with(region: dict, kind: str) -> dict:
+    return next(lv for lv in region["levels"] if any(c.split()[3] == kind for c in lv["cells"]))
+
+
+def _drop_corner(region: dict) -> None:
+    """A polytope loses a corner that a holds cell uses."""
+    level = _level_with(region, "h")
+    d, i, j, _, r = next(c.split() for c in level["cells"] if c.split()[3] == "h")
+    (x0, x1), (y0, y1) = [[Fraction(v) for v in side] for side in region["box"]]
+    corner = [str(x0 + int(i) * (x1 - x0) / 2 ** int(d)), str(y0 + int(j) * (y1 - y0) / 2 ** int(d))]
+    polytope = level["polytopes"][int(r)]
+    polytope["corners"] = [c for c in polytope["corners"] if [str(Fraction(v)) for v in c["point"]] != corner]
+
+
+def _vertex(region: dict) -> None:
+    """A polytope coefficient: the first coordinate of the first vertex."""
+    polytope = _level_with(region, "h")["polytopes"][0]
+    first = polytope["vertices"][0].split()
+    first[0] = str(int(first[0]) + 7)
+    polytope["vertices"][0] = " ".join(first)
+
+
+def _repeat_basis(region: dict) -> None:
+    corner = _level_with(region, "h")["polytopes"][0]["corners"][0]
+    groups = corner["bases"][0].split(",")
+    first = groups[0].split()
+    groups[0] = " ".join([first[0]] * len(first))
+    corner["bases"][0] = ",".join(groups)
+
+
+def _flip_word(region: dict) -> None:
+    word = _level_with(region, "f")["words"][0]
+    word["sign"] = -word["sign"]
+
+
+def _word_coefficient(region: dict) -> None:
+    word = _level_with(region, "f")["words"][0]
+    word["g"][0][1] = str(Fraction(word["g"][0][1]) + 1)
+
+
+def _failing_cell(region: dict) -> None:
+    """A holds cell relabelled as failing by the first word."""
+    level = region["levels"][0]
+    k = next(n for n, c in enumerate(level["cells"]) if c.split()[3] == "h")
+    d, i, j, _, _ = level["cells"][k].split()
+    level["cells"][k] = f"{d} {i} {j} f 0"
+
+
+def _overlap(region: dict) -> None:
+    level = region["levels"][0]
+    level["cells"].insert(1, level["cells"][0])
+
+
+def _bump_area(region: dict) -> None:
+    region["levels"][0]["areas"]["holds"] = "1/3"
+
+
+def _flat_box(region: dict) -> None:
+    region["box"][1][1] = region["box"][1][0]
+
+
+def _far_member(region: dict) -> None:
+    region["smoothest"]["point"] = [region["box"][0][0], region["box"][1][0]]
+
+
+CORRUPTIONS = {
+    "corner": (_drop_corner, "is not shown to contract at a corner"),
+    "polytope coefficient": (_vertex, "at the corners"),
+    "polytope basis": (_repeat_basis, "is singular"),
+    "failing product": (_flip_word, "differs from det(r I - s T_w)"),
+    "failing polynomial": (_word_coefficient, "differs from det(r I - s T_w)"),
+    "failing cell": (_failing_cell, "the word's polynomial is not negative on it"),
+    "overlapping cells": (_overlap, "overlaps another"),
+    "area": (_bump_area, "the holds area differs"),
+    "box": (_flat_box, "zero area"),
+    "smoothest member": (_far_member, "in no cell certified"),
+}
+
+
+def test_region_verifies(row: tuple) -> None:
+    scheme, s, free, certificate = row
+    field = row_smoothness.verify_region(scheme, s, free, certificate["region"])
+    assert field["parameters"] == ["alpha2", "alpha3"]
+    assert set(field["levels"]) == {"0", "1", "2", "3"}
+    assert field["smoothest"] is not None
+    assert "tikzpicture" in region_figure({"id": CLAIM, "region": field}, certificate)
+
+
+@pytest.mark.parametrize("name", sorted(CORRUPTIONS))
+def test_corruption_is_caught(row: tuple, name: str) -> None:
+    scheme, s, free, certificate = row
+    corrupt, message = CORRUPTIONS[name]
+    region = copy.deepcopy(certificate["region"])
+    corrupt(region)
+    with pytest.raises(CertificateError) as caught:
+        row_smoothness.verify_region(scheme, s, free, region)
+    assert message in str(caught.value), str(caught.value)
+
+
+MASK = "-a,b,1/2+a,1-2*b,1/2+a,b,-a"  # sums to 2, sigma divides it for all (a, b)
+BAD = {
+    "parameter that does not occur": (["--param", "a,b", "--mask=-a,0,1/2+a,1,1/2+a,0,-a"],
+                                      "the parameter b does not occur"),
+    "more than two parameters": (["--param", "a,b,c"], "at most two parameters"),
+    "box of zero area": (["--param", "a,b", "--box", "0,1,1/2,1/2"], "has zero area"),
+    "plot without two parameters": (["--param", "a", "--plot", "x.pdf"], "--plot: needs two parameters"),
+}
+
+
+@pytest.mark.sage
+@pytest.mark.parametrize("name", sorted(BAD))
+def test_two_parameter_bad_input(name: str) -> None:
+    args, message = BAD[name]
+    env = {**os.environ, "PYTHONPATH": str(ROOT / "checks"), "DOT_SAGE": str(ROOT / ".sage")}
+    result = subprocess.run([sys.executable, "-m", "subdivcheck.cli", "analyze", "--arity", "2", f"--mask={MASK}", *args],
+                            env=env, capture_output=True, text=True, timeout=600)
+    assert result.returncode == 2, (result.stdout, result.stderr)
+    assert message in result.stderr and "Traceback" not in result.stderr, result.stderr

@@ -1,0 +1,625 @@
+"""Two-parameter regions (issue 13): where in the plane of two free parameters ``(x, y)`` the
+level-``k`` difference scheme ``q_k = a^k m / sigma^{k+1}`` is contractive (``C^k``) and where it is not.
+
+The mask is affine in ``(x, y)``, hence so are ``q_k`` and its transition matrices:
+``T_e(x, y) = C_e + x X_e + y Y_e`` (``transition``). Certificates (all exact, floats only search):
+
+- **box**: ``|tr T_e| > n`` forces ``rho(T_e) > 1`` (``n`` the size), so at level 0 (C^0, no stable
+  shifts needed) a trace affine in ``y`` alone bounds ``y``; a word ``w`` whose trace is quadratic in
+  ``x`` with constant leading coefficient ``L`` then bounds ``x``: for ``|x| >= X >= 1`` and ``y`` in
+  the strip, ``|tr T_w| >= L x^2 - U_1 |x| - U_0 > n`` once ``L X > U_1 + U_0 + n``.
+- **holds** (a polytope ``P = absconv(V)``, integer vertices): at each corner of a cell and for all
+  ``e, i``, ``T_e v_i = V_S c`` on ``n`` listed vertices with ``|c|_1 < 1`` (exact), so
+  ``||T_e||_P < 1`` at the corners; ``T_e(x, y)`` is affine and the cell the convex hull of its
+  corners, so ``||T_e||_P < 1`` on the whole cell and the JSR is ``< 1`` there (``C^k``). A polytope
+  serves many cells: the parent's and the latest ones are tried before a new one is built.
+- **fails** (a word ``w`` and a sign ``s = +-1``): ``g(x, y) = s^n det(s I - T_w(x, y))``; the curve
+  ``g = 0`` is where ``s`` is an eigenvalue of ``T_w`` (algebraic). Where every Bernstein coefficient
+  of ``g`` on a cell is negative, the curve misses the cell and ``g < 0`` on it: ``s T_w`` has a real
+  eigenvalue ``> 1``, ``rho(T_w) > 1`` on the whole cell. At level 0, C^0 fails there; at ``k >= 1``
+  the level-``k`` difference scheme does not contract (``n`` cells: a C^k failure only with stable
+  shifts); C^k fails wherever C^0 does.
+- cells neither certified are split (balanced quadtree of dyadic cells, breadth first, sorted) down
+  to ``Limits.depth``; level ``k`` starts from the cells of level ``k - 1`` that do not fail, so its
+  work stays inside the region of the level below and the undecided band along the boundaries.
+- the smoothest member: a float search for the smallest ``JSR(m / sigma^{k+1})`` over the cells
+  certified at the highest level ``k``, then the Hoelder certificate of ``smoothness.holder`` on the
+  line through that point (exact bounds).
+All limits are counts, so the certificate is deterministic.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from functools import lru_cache
+from math import comb
+from typing import Any
+
+import flint
+import numpy as np
+from sage.all__sagemath_modules import QQ, PolynomialRing, identity_matrix, matrix
+
+from . import contraction, encode, jsr, smoothness
+from .scheme import Scheme
+from .transition import DifferenceScheme, difference_scheme
+
+
+@dataclass(frozen=True)
+class Limits:
+    depth: int = 6  # quadtree levels below the box
+    scan_length: int = 4  # words of the float JSR estimates at the corners
+    fail_length: int = 4  # words tried for a failing cell
+    max_vertices: int = 60
+    max_builds: int = 60  # polytope constructions per level
+    build_below: float = 0.95  # a polytope is built only where the estimates (corners, and all together) are below
+    try_below: float = 0.995  # known polytopes are tried only where the corner estimates are below
+    levels: int = 4  # C^0 .. C^3
+
+
+@dataclass
+class Plane:
+    """The level-``k`` transition matrices ``T_e = C_e + x X_e + y Y_e`` (exact and float)."""
+    level: int
+    ds: DifferenceScheme
+    parts: list[tuple[Any, Any, Any]]  # per e: (C, X, Y) over QQ
+
+    floats: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = field(init=False)
+
+    def __post_init__(self) -> None:
+        self.floats = [tuple(np.array(m, dtype=float) for m in p) for p in self.parts]
+
+    @property
+    def size(self) -> int:
+        return self.parts[0][0].nrows()
+
+    def at(self, x: Any, y: Any) -> list[Any]:
+        return [c + x * a + y * b for c, a, b in self.parts]
+
+
+def plane(scheme: Scheme, level: int) -> Plane | None:
+    """``None`` where ``sigma^{k+1}`` does not divide the symbol; the scheme's ring is ``QQ[x, y]``."""
+    ds = difference_scheme(scheme, level)
+    if ds is None:
+        return None
+    x, y = scheme.ring.gens()
+    parts = []
+    for t in ds.matrices:
+        if any(scheme.ring(e).total_degree() > 1 for e in t.list()):
+            raise ValueError("the transition matrices are not affine in the two parameters")
+        parts.append(tuple(t.apply_map(f, QQ) for f in (
+            lambda e: QQ(scheme.ring(e).constant_coefficient()),
+            lambda e: QQ(scheme.ring(e).monomial_coefficient(x)),
+            lambda e: QQ(scheme.ring(e).monomial_coefficient(y)))))
+    return Plane(level, ds, parts)
+
+
+# ------------------------------------------------------------------------------------ the box
+
+def _abs_bound(p: Any, lo: Any, hi: Any) -> Any:
+    """``sum |c_i| M^i >= |p(y)|`` on ``[lo, hi]`` (``M = max(|lo|, |hi|)``)."""
+    m = max(abs(lo), abs(hi))
+    return sum(abs(c) * m**i for i, c in enumerate(p.list()))
+
+
+def _dyadic_out(v: Any, up: bool) -> Any:
+    """A dyadic with denominator 8 beyond ``v`` (``up``: ``>= v``)."""
+    s = v * 8
+    return QQ(s.ceil() if up else s.floor()) / 8
+
+
+def bounding_box(p0: Plane) -> dict:
+    """The level-0 box outside of which ``C^0`` fails, with its two trace certificates."""
+    n = p0.size
+    ylo, yhi, which = None, None, None
+    for e, (c, a, b) in enumerate(p0.parts):
+        if a.trace() == 0 and b.trace() != 0:
+            ends = sorted([(-n - c.trace()) / b.trace(), (n - c.trace()) / b.trace()])
+            if ylo is None or ends[1] - ends[0] < yhi - ylo:
+                ylo, yhi, which = ends[0], ends[1], e
+    if which is None:
+        raise ValueError("no trace bounds the second parameter alone")
+    ylo, yhi = _dyadic_out(ylo, False), _dyadic_out(yhi, True)
+    S = PolynomialRing(QQ, ["x", "y"])
+    X, Y = S.gens()
+    T = PolynomialRing(QQ, "y")
+    best = None
+    for word in ((0, 0), (0, 1), (1, 1)):
+        m = identity_matrix(S, n)
+        for e in word:
+            c, a, b = p0.parts[e]
+            m = m * (c.change_ring(S) + X * a.change_ring(S) + Y * b.change_ring(S))
+        tr = m.trace()
+        coeffs = [T(tr.coefficient({X: k}).subs({X: 0})) if k else T(tr.subs({X: 0})) for k in range(3)]
+        if tr.degree(X) != 2 or coeffs[2].degree() > 0 or coeffs[2] == 0:
+            continue
+        lead = abs(QQ(coeffs[2]))
+        u1, u0 = _abs_bound(coeffs[1], ylo, yhi), _abs_bound(coeffs[0], ylo, yhi)
+        bound = _dyadic_out(max(QQ(1), (u1 + u0 + n) / lead + QQ(1) / 8), True)
+        if best is None or bound < best[0]:
+            best = (bound, word)
+    if best is None:
+        raise ValueError("no word of length 2 bounds the first parameter")
+    bound, word = best
+    return {"box": [[-bound, bound], [ylo, yhi]], "strip_matrix": which, "word": list(word), "bound": bound}
+
+
+def window(p0: Plane, box: list[list[Any]], points: int = 32, length: int = 5) -> list[list[Any]]:
+    """The studied rectangle (floats search, not a certificate): the grid points of ``[-R, R]^2``
+    (within the certified box) with ``rho < 1`` numerically, ``R = 4, 8, .., 64`` until none is on the
+    border; then twice the hull of such grid points widened by two grid steps."""
+    floats = p0.floats
+    (bx0, bx1), (by0, by1) = [[float(v) for v in side] for side in box]
+
+    def good(x0: float, x1: float, y0: float, y1: float) -> list[tuple[float, float]]:
+        return [(x, y) for x in np.linspace(x0, x1, points) for y in np.linspace(y0, y1, points)
+                if jsr.best_product([c + x * a + y * b for c, a, b in floats], length)[0] < 1]
+
+    found: list[tuple[float, float]] = []
+    for radius in (4.0, 8.0, 16.0, 32.0, 64.0):  # until the points found stay off the border
+        x0, x1, y0, y1 = max(bx0, -radius), min(bx1, radius), max(by0, -radius), min(by1, radius)
+        found = good(x0, x1, y0, y1)
+        if found and all(max(abs(x), abs(y)) < radius for x, y in found):
+            break
+    if not found:
+        raise ValueError("no convergent member found in the box")
+    for _ in range(2):
+        sx, sy = 2 * (x1 - x0) / (points - 1), 2 * (y1 - y0) / (points - 1)
+        x0, x1 = min(g[0] for g in found) - sx, max(g[0] for g in found) + sx
+        y0, y1 = min(g[1] for g in found) - sy, max(g[1] for g in found) + sy
+        found = good(x0, x1, y0, y1) or found
+    return [[_dyadic_out(QQ(x0), False), _dyadic_out(QQ(x1), True)],
+            [_dyadic_out(QQ(y0), False), _dyadic_out(QQ(y1), True)]]
+
+
+# ------------------------------------------------------------------------------------ polytopes
+
+@dataclass
+class Polytope:
+    """``P = absconv(V)`` (integer vertices) with the corners where every ``T_e`` contracts in it:
+    ``corners[(x, y)] = bases[e][i]`` (``n`` vertex indices whose exact solution has 1-norm ``< 1``)."""
+    vertices: list[list[int]]
+    v: Any  # the vertices as a QQ matrix (columns)
+    corners: dict[tuple[Any, Any], tuple[list[list[list[int]]], Any] | None] = field(default_factory=dict)
+    inverses: dict = field(default_factory=dict)
+    worst: tuple[int, int] | None = None  # the (e, i) whose float norm failed last
+
+    def contracts_at(self, p: Plane, x: Any, y: Any) -> bool:
+        """``||T_e(x, y) v_i||_P < 1`` for all ``e, i`` (bases by LP, norms exact); cached."""
+        if (x, y) not in self.corners:
+            self.corners[(x, y)] = self._bases(p, x, y)
+        return self.corners[(x, y)] is not None
+
+    def _bases(self, p: Plane, x: Any, y: Any) -> tuple[list[list[list[int]]], Any] | None:
+        """The bases at ``(x, y)`` and the largest exact norm ``sum |c|`` there, or ``None``. The float
+        norms (one LP per ``e, i``; the pair that failed last is tried first) filter before the
+        exact solutions."""
+        vf = np.array(self.v, dtype=float) / contraction.SCALE
+        fx, fy = float(x), float(y)
+        floats = [c + fx * a + fy * b for c, a, b in p.floats]
+        pairs = [(e, i) for e in range(len(floats)) for i in range(vf.shape[1])]
+        if self.worst in pairs:
+            pairs.remove(self.worst)
+            pairs.insert(0, self.worst)
+        supports = {}
+        for e, i in pairs:
+            value, support = jsr.minimal_norm(vf, floats[e] @ vf[:, i])
+            if support is None or value > 1 - 1e-9:
+                self.worst = (e, i)
+                return None  # the float norm already fails: no exact work
+            supports[(e, i)] = support
+        result, gamma = [], QQ(0)
+        for e, t in enumerate(p.at(x, y)):
+            images = t * self.v
+            per_e = []
+            for i in range(self.v.ncols()):
+                basis = contraction._complete(self.v, supports[(e, i)])
+                value = contraction._solve(self.v, self.inverses, basis, images.column(i)) if basis else None
+                if value is None or value >= 1:
+                    return None
+                gamma = max(gamma, value)
+                per_e.append(basis)
+            result.append(per_e)
+        return result, gamma
+
+
+def mixed_rho(p: Plane, corners: list[tuple[Any, Any]]) -> tuple[float, tuple[int, ...], list[np.ndarray]]:
+    """The float estimate of the JSR of all ``T_e`` at the corners together (a common polytope norm
+    bounds it, so a cell is certified only where it is ``< 1``), its word and the matrices."""
+    floats = [c + float(x) * a + float(y) * b for c, a, b in p.floats for x, y in corners]
+    rho, word = jsr.best_product(floats, 3)
+    return rho, word, floats
+
+
+def mixed_rho(p: Plane, corners: list[tuple[Any, Any]]) -> tuple[float, tuple[int, ...], list[np.ndarray]]:
+    """The float estimate of the JSR of all ``T_e`` at the corners together (a common polytope norm
+    bounds it, so a cell is certified only where it is ``< 1``), its word and the matrices."""
+    floats = [c + float(x) * a + float(y) * b for c, a, b in p.floats for x, y in corners]
+    rho, word = jsr.best_product(floats, 3)
+    return rho, word, floats
+
+
+def build(p: Plane, corners: list[tuple[Any, Any]], limits: Limits) -> Polytope | None:
+    """A polytope invariant (floats, with a margin) for the transition matrices at the corners of a
+    cell together; ``None`` where that family's estimate leaves no margin (``Limits.build_below``)."""
+    rho, word, floats = mixed_rho(p, corners)
+    if rho > limits.build_below:
+        return None
+    poly = jsr.invariant_polytope(floats, rho + (1 - rho) * 0.8, jsr.leading_vectors(floats, word), limits.max_vertices)
+    if poly is None:
+        return None
+    vertices = contraction.rational_vertices(poly.vertices)
+    v = matrix(QQ, vertices).transpose()
+    return Polytope(vertices, v) if v.rank() == v.nrows() else None
+
+
+# ------------------------------------------------------------------------------------ failing words
+
+@dataclass
+class Word:
+    """A product ``T_w``, a sign ``s`` and a rational threshold ``r >= 1``: ``g = det(r I - s T_w(x, y))``
+    (monic in ``r``; the curve ``g = 0`` is where ``r`` is an eigenvalue of ``s T_w``). ``g < 0`` on a
+    cell puts an odd number of real eigenvalues of ``s T_w`` above ``r`` (complex pairs and smaller
+    real ones contribute positive factors), so ``rho(T_w) > 1`` on all of it. A threshold above the
+    other real eigenvalues keeps ``g < 0`` where a smaller eigenvalue crosses 1."""
+    word: tuple[int, ...]
+    sign: int
+    threshold: Any
+    g: Any  # in QQ[x, y]
+    coefficients: flint.fmpq_mat  # its coefficient matrix, rows the powers of x
+
+    def value(self, x: float, y: float) -> float:
+        """``g(x, y)`` in floating point (a filter only)."""
+        a = self.floats
+        return float(np.polynomial.polynomial.polyval2d(x, y, a))
+
+    @property
+    def floats(self) -> np.ndarray:
+        if not hasattr(self, "_floats"):
+            a = self.coefficients
+            self._floats = np.array([[float(a[i, j]) for j in range(a.ncols())] for i in range(a.nrows())])
+        return self._floats
+
+
+def word_poly(p: Plane, word: tuple[int, ...], sign: int, threshold: Any, ring: Any) -> Any:
+    """``g = det(r I - s T_w(x, y))`` in ``QQ[x, y]``."""
+    X, Y = ring.gens()
+    m = identity_matrix(ring, p.size)
+    for e in word:
+        c, a, b = p.parts[e]
+        m = m * (c.change_ring(ring) + X * a.change_ring(ring) + Y * b.change_ring(ring))
+    return (threshold * identity_matrix(ring, p.size) - sign * m).det()
+
+
+def coefficient_matrix(g: Any) -> flint.fmpq_mat:
+    """``A[i, j]`` the coefficient of ``x^i y^j`` (python-flint: the Bernstein tests are matrix products)."""
+    d = g.dict()
+    dx, dy = max(e[0] for e in d), max(e[1] for e in d)
+    a = flint.fmpq_mat(dx + 1, dy + 1)
+    for (i, j), c in d.items():
+        a[i, j] = flint.fmpq(int(c.numerator()), int(c.denominator()))
+    return a
+
+
+@lru_cache(maxsize=4096)
+def _bernstein_map(degree: int, lo: Any, hi: Any) -> flint.fmpq_mat:
+    """The matrix taking power coefficients in ``x`` to the Bernstein coefficients of degree ``d`` on
+    ``[lo, hi]``: ``x = lo + (hi - lo) u``, then ``b_k = sum_{r <= k} C(k, r) / C(d, r) a_r(u)``."""
+    l, w = flint.fmpq(int(lo.numerator()), int(lo.denominator())), flint.fmpq(int((hi - lo).numerator()), int((hi - lo).denominator()))
+    n = degree + 1
+    shift = flint.fmpq_mat(n, n, [comb(i, r) * l ** (i - r) * w ** r if r <= i else 0 for r in range(n) for i in range(n)])
+    to_b = flint.fmpq_mat(n, n, [flint.fmpq(comb(k, r), comb(degree, r)) if r <= k else 0 for k in range(n) for r in range(n)])
+    return to_b * shift
+
+
+def negative_on(w: Word, x0: Any, x1: Any, y0: Any, y1: Any) -> bool:
+    """``g < 0`` on ``[x0, x1] x [y0, y1]``: every Bernstein coefficient of ``g`` there is negative
+    (``g`` is their convex combination), so the curve ``g = 0`` does not meet the cell. A float
+    evaluation at the corners and the centre is tried first."""
+    a = w.coefficients
+    fx = [float(x0), float(x1), float(x0 + x1) / 2]
+    fy = [float(y0), float(y1), float(y0 + y1) / 2]
+    if any(w.value(x, y) >= 0 for x, y in zip(fx, fy)) or w.value(fx[0], fy[1]) >= 0 or w.value(fx[1], fy[0]) >= 0:
+        return False
+    b = _bernstein_map(a.nrows() - 1, x0, x1) * a * _bernstein_map(a.ncols() - 1, y0, y1).transpose()
+    return all(b[i, j] < 0 for i in range(b.nrows()) for j in range(b.ncols()))
+
+
+def _candidate_word(mats: list[np.ndarray], length: int) -> tuple[tuple[int, ...], int, Any] | None:
+    """The word of length ``<= length`` (shortest first) with a real leading eigenvalue ``lambda`` of
+    modulus ``> 1`` and the largest ``rho^{1/|w|}``, the sign ``s`` of ``lambda`` and a dyadic threshold
+    between ``max(1, the other real eigenvalues of s T_w)`` and ``|lambda|``."""
+    best = None
+    frontier = [((), np.eye(mats[0].shape[0]))]
+    for n in range(1, length + 1):
+        nxt = []
+        for word, m in frontier:
+            for e, t in enumerate(mats):
+                prod, w = m @ t, word + (e,)
+                nxt.append((w, prod))
+                values = np.linalg.eigvals(prod)
+                k = int(np.argmax(abs(values)))
+                lead = values[k]
+                if abs(lead) > 1 + 1e-9 and abs(lead.imag) < 1e-9:
+                    score = abs(lead) ** (1 / n)
+                    if best is None or score > best[0] + 1e-12:
+                        sign = 1 if lead.real > 0 else -1
+                        others = [sign * v.real for i, v in enumerate(values) if i != k and abs(v.imag) < 1e-9]
+                        below = max([1.0] + others)
+                        if below < abs(lead) - 1e-9:
+                            best = (score, w, sign, _between(below, abs(lead)))
+        frontier = nxt
+        if best is not None:
+            return best[1], best[2], best[3]
+    return None
+
+
+def _between(lo: float, hi: float) -> Any:
+    """The dyadic rational of least denominator near the midpoint of ``(lo, hi)`` (``lo >= 1``) that
+    lies in ``(lo, hi)``, or is 1 where ``lo`` is 1: always ``>= 1``."""
+    bits = 0
+    while True:
+        candidate = QQ(int(np.floor((lo + hi) / 2 * 2**bits))) / 2**bits
+        if (lo < float(candidate) < hi) or (candidate == 1 and lo == 1.0):
+            return candidate
+        bits += 1
+
+
+# ------------------------------------------------------------------------------------ quadtree
+
+Cell = tuple[int, int, int]  # (depth, i, j): the dyadic cell i, j of the box at that depth
+
+
+@dataclass
+class Level:
+    level: int
+    divisible: bool
+    polytopes: list[Polytope] = field(default_factory=list)
+    words: list[Word] = field(default_factory=list)
+    cells: dict[Cell, tuple[str, int]] = field(default_factory=dict)  # h (polytope) | f, n (word)
+    undecided: list[Cell] = field(default_factory=list)
+    builds: int = 0
+    exhausted: bool = False
+
+
+def bounds(box: list[list[Any]], cell: Cell) -> tuple[Any, Any, Any, Any]:
+    """``x0, x1, y0, y1`` of a cell (exact)."""
+    d, i, j = cell
+    (a0, a1), (b0, b1) = box
+    wx, wy = (a1 - a0) / 2**d, (b1 - b0) / 2**d
+    return a0 + i * wx, a0 + (i + 1) * wx, b0 + j * wy, b0 + (j + 1) * wy
+
+
+class Search:
+    """One level's quadtree: float estimates (cached per point), polytopes and words (shared by all
+    cells of the level), the cells decided."""
+
+    def __init__(self, p: Plane, lv: Level, limits: Limits):
+        self.p, self.lv, self.limits = p, lv, limits
+        self.ring = PolynomialRing(QQ, ["x", "y"])
+        self.estimates: dict[tuple[Any, Any], float] = {}
+        self.known: dict[tuple[tuple[int, ...], int], int] = {}
+
+    def rho(self, x: Any, y: Any) -> float:
+        if (x, y) not in self.estimates:
+            mats = [c + float(x) * a + float(y) * b for c, a, b in self.p.floats]
+            self.estimates[(x, y)] = jsr.best_product(mats, self.limits.scan_length)[0]
+        return self.estimates[(x, y)]
+
+    def holds(self, corners: list[tuple[Any, Any]], hint: int | None) -> int | None:
+        """A known polytope (the parent's, then the latest) contracting at the four corners (the
+        corner of largest estimate first), else a new one built there: within the count, and only where
+        the estimates leave a margin (``Limits.build_below``; nearer the boundary a polytope would need
+        too many vertices)."""
+        lv = self.lv
+        corners = sorted(corners, key=lambda c: -self.rho(*c))
+        order = ([hint] if hint is not None else []) + list(reversed(range(max(0, len(lv.polytopes) - 4), len(lv.polytopes))))
+        for k in dict.fromkeys(order):
+            if all(lv.polytopes[k].contracts_at(self.p, x, y) for x, y in corners):
+                return k
+        if self.rho(*corners[0]) > self.limits.build_below or mixed_rho(self.p, corners)[0] > self.limits.build_below:
+            return None  # no margin for a common norm: not counted
+        if lv.builds >= self.limits.max_builds:
+            lv.exhausted = True
+            return None
+        lv.builds += 1
+        polytope = build(self.p, corners, self.limits)
+        if polytope is None or not all(polytope.contracts_at(self.p, x, y) for x, y in corners):
+            return None
+        lv.polytopes.append(polytope)
+        return len(lv.polytopes) - 1
+
+    def fails(self, box: tuple[Any, Any, Any, Any], hint: int | None) -> int | None:
+        """A known word (the parent's, then the latest) whose ``g`` is negative on the cell, else the
+        best word at the centre with a real leading eigenvalue beyond 1."""
+        lv = self.lv
+        x0, x1, y0, y1 = box
+        order = ([hint] if hint is not None else []) + list(reversed(range(max(0, len(lv.words) - 6), len(lv.words))))
+        for k in dict.fromkeys(order):
+            if negative_on(lv.words[k], x0, x1, y0, y1):
+                return k
+        cx, cy = float(x0 + x1) / 2, float(y0 + y1) / 2
+        found = _candidate_word([c + cx * a + cy * b for c, a, b in self.p.floats], self.limits.fail_length)
+        if found is None:
+            return None
+        if found not in self.known:
+            g = word_poly(self.p, found[0], found[1], found[2], self.ring)
+            lv.words.append(Word(found[0], found[1], found[2], g, coefficient_matrix(g)))
+            self.known[found] = len(lv.words) - 1
+        k = self.known[found]
+        return k if negative_on(lv.words[k], x0, x1, y0, y1) else None
+
+    def run(self, box: list[list[Any]], start: list[Cell]) -> None:
+        """Breadth first from the ``start`` cells, splitting a cell neither certified down to the
+        depth limit (deterministic: cells in sorted order, every limit a count)."""
+        lv = self.lv
+        fail_type = "f" if lv.level == 0 else "n"
+        queue: dict[int, list[tuple[Cell, int | None, int | None]]] = {}
+        for cell in start:
+            queue.setdefault(cell[0], []).append((cell, None, None))
+        for d in range(self.limits.depth + 1):
+            for cell, hp, hw in sorted(queue.get(d, []), key=lambda c: c[0]):
+                x0, x1, y0, y1 = bounds(box, cell)
+                corners = [(x, y) for x in (x0, x1) for y in (y0, y1)]
+                estimates = [self.rho(x, y) for x, y in corners]
+                k = self.holds(corners, hp) if max(estimates) < self.limits.try_below else None
+                if k is not None:
+                    lv.cells[cell] = ("h", k)
+                    continue
+                centre = self.rho((x0 + x1) / 2, (y0 + y1) / 2)
+                k = self.fails((x0, x1, y0, y1), hw) if max(centre, min(estimates)) > 1 + 1e-9 else None
+                if k is not None:
+                    lv.cells[cell] = (fail_type, k)
+                    continue
+                hw = k if k is not None else hw
+                if d == self.limits.depth:
+                    lv.undecided.append(cell)
+                else:
+                    _, i, j = cell
+                    queue.setdefault(d + 1, []).extend(((d + 1, 2 * i + a, 2 * j + b), hp, hw) for a in (0, 1) for b in (0, 1))
+
+
+def decide_level(p: Plane | None, level: int, box: list[list[Any]], start: list[Cell], limits: Limits) -> Level:
+    """The cells of one level, from ``start`` (the cells not failing at the level below)."""
+    lv = Level(level, p is not None)
+    if p is not None:
+        Search(p, lv, limits).run(box, start)
+    return lv
+
+
+def _area(box: list[list[Any]], cells: list[Cell]) -> Any:
+    return sum(((box[0][1] - box[0][0]) * (box[1][1] - box[1][0]) / 4**d for d, _, _ in cells), QQ(0))
+
+
+def level_entry(lv: Level, box: list[list[Any]], inherited: Any) -> dict:
+    """The JSON form: only the polytopes and words some cell uses, renumbered in order; the corners
+    of a polytope only where a cell uses them. ``inherited``: the area of the level-0 failing cells."""
+    used_p = sorted({r for t, r in lv.cells.values() if t == "h"})
+    used_w = sorted({r for t, r in lv.cells.values() if t != "h"})
+    pmap, wmap = {k: n for n, k in enumerate(used_p)}, {k: n for n, k in enumerate(used_w)}
+    corners: dict[int, set] = {}
+    for cell, (t, r) in lv.cells.items():
+        if t == "h":
+            x0, x1, y0, y1 = bounds(box, cell)
+            corners.setdefault(r, set()).update((x, y) for x in (x0, x1) for y in (y0, y1))
+    total = (box[0][1] - box[0][0]) * (box[1][1] - box[1][0])
+    by = {t: _area(box, [c for c, (u, _) in lv.cells.items() if u == t]) for t in "hfn"}
+    fails = by["f"] + inherited
+    return {
+        "level": lv.level, "divisible": lv.divisible, "exhausted": lv.exhausted,
+        "polytopes": [_polytope(lv.polytopes[k], corners[k]) for k in used_p],
+        "words": [{"word": list(lv.words[k].word), "sign": lv.words[k].sign,
+                   "threshold": encode.rational(lv.words[k].threshold), "g": terms(lv.words[k].g)}
+                  for k in used_w],
+        "cells": [f"{d} {i} {j} {t} {pmap[r] if t == 'h' else wmap[r]}" for (d, i, j), (t, r) in sorted(lv.cells.items())],
+        "areas": {"holds": encode.rational(by["h"]), "fails": encode.rational(fails),
+                  "noncontractive": encode.rational(by["n"]),
+                  "undecided": encode.rational(total - by["h"] - fails)},
+    }
+
+
+def terms(g: Any) -> list[list]:
+    """A polynomial of ``QQ[x, y]`` as sorted ``[[i, j], "c"]`` terms."""
+    return sorted([[int(e) for e in exps], encode.rational(c)] for exps, c in g.dict().items() if c != 0)
+
+
+def _polytope(polytope: Polytope, corners: set) -> dict:
+    """Vertices, the corners (some cell uses) where every ``T_e`` contracts, sorted, and ``gamma``, the
+    largest exact norm there (``polytope.verify_polytope_norm`` on the checker's side)."""
+    return {"vertices": [" ".join(str(x) for x in v) for v in polytope.vertices],
+            "gamma": encode.rational(max(polytope.corners[c][1] for c in corners)),
+            "corners": [{"point": [encode.rational(x), encode.rational(y)],
+                         "bases": [",".join(" ".join(str(j) for j in b) for b in per_e) for per_e in polytope.corners[(x, y)][0]]}
+                        for x, y in sorted(corners)]}
+
+
+# ------------------------------------------------------------------------------------ smoothest member
+
+def _dyadic(v: float, bits: int = 10) -> Any:
+    return QQ(int(round(v * 2**bits))) / 2**bits
+
+
+def smoothest(scheme: Scheme, box: list[list[Any]], levels: list[Level],
+              limits: smoothness.Limits = smoothness.Limits()) -> dict | None:
+    """The member with the smallest float estimate of ``JSR(m / sigma^{top+1})`` (the largest Hoelder
+    exponent ``-log_a`` of it) over the cells certified at the highest level ``top``: the cell centres,
+    then a deterministic pattern search from the best; the Hoelder interval certified there
+    (``smoothness.holder`` on the line ``y = y*``). Floats choose the point, the bounds are exact."""
+    top = max((lv.level for lv in levels if any(t == "h" for t, _ in lv.cells.values())), default=None)
+    if top is None:
+        return None
+    ds = difference_scheme(scheme, top, scale=False)
+    x, y = scheme.ring.gens()
+    parts = [[np.array(m.apply_map(lambda e, f=f: float(f(e))), dtype=float) for f in
+              (lambda e: scheme.ring(e).constant_coefficient(), lambda e: scheme.ring(e).monomial_coefficient(x),
+               lambda e: scheme.ring(e).monomial_coefficient(y))] for m in ds.matrices]
+    inside = [bounds(box, c) for c, (t, _) in sorted(levels[top].cells.items()) if t == "h"]
+
+    def value(px: float, py: float) -> float:
+        if not any(float(a) <= px <= float(b) and float(c) <= py <= float(d) for a, b, c, d in inside):
+            return float("inf")
+        return jsr.best_product([c + px * a + py * b for c, a, b in parts], 6)[0]
+
+    centres = sorted((value(float(a + b) / 2, float(c + d) / 2), float(a + b) / 2, float(c + d) / 2) for a, b, c, d in inside)
+    best = centres[0]
+    _, px, py = best
+    step = max(float(box[0][1] - box[0][0]), float(box[1][1] - box[1][0])) / 2 ** 6
+    for _ in range(40):  # pattern search: move while a neighbour improves, else halve the step
+        moves = [(value(px + u * step, py + v * step), px + u * step, py + v * step)
+                 for u, v in ((1, 0), (-1, 0), (0, 1), (0, -1))]
+        candidate = min(moves)
+        if candidate[0] < best[0] - 1e-12:
+            best, px, py = candidate, candidate[1], candidate[2]
+        else:
+            step /= 2
+    # the point found, then the best cell centres; per point the powers top + 1, ... (a polytope for
+    # the Hoelder upper bound is not found at every one)
+    for _, fx, fy in [best] + centres[:3]:
+        qx, qy = _dyadic(fx), _dyadic(fy)
+        if not any(a <= qx <= b and c <= qy <= d for a, b, c, d in inside):
+            continue
+        for power in range(top + 1, len(levels) + 1):
+            h = smoothness.holder(line_scheme(scheme, qy), qx, power, limits)
+            if h is not None:
+                return {"point": [encode.rational(qx), encode.rational(qy)], "level": top,
+                        "holder": smoothness.holder_entry(h)}
+    return None
+
+
+def line_scheme(scheme: Scheme, y: Any) -> Scheme:
+    """The one-parameter scheme ``x -> S(x, y)`` (ring ``QQ[x]``)."""
+    gx, gy = scheme.ring.gens()
+    ring = PolynomialRing(QQ, str(gx))
+    mask = {n: ring(c.subs({gy: y}).polynomial(gx).change_ring(QQ)) if c.degree() else ring(QQ(c))
+            for n, c in scheme.mask.items()}
+    return Scheme(scheme.key, scheme.name, scheme.arity, ring, {n: c for n, c in mask.items() if c != 0})
+
+
+# ------------------------------------------------------------------------------------ driver
+
+def region(scheme: Scheme, limits: Limits = Limits(), box: list[list[Any]] | None = None) -> dict:
+    """The certificate's ``region``: box (given, or found by ``window``), the levels' cells (level
+    ``k`` starts from the cells of level ``k - 1`` that do not fail), the smoothest member."""
+    planes = [plane(scheme, k) for k in range(limits.levels)]
+    if planes[0] is None:
+        raise ValueError("the symbol is not divisible by sigma: no convergent member")
+    try:
+        b = bounding_box(planes[0])
+    except ValueError:  # no trace certificate of this shape: nothing is claimed outside the box
+        b = None
+    if box is None:
+        box = window(planes[0], b["box"] if b else [[QQ(-64), QQ(64)], [QQ(-64), QQ(64)]])
+    levels: list[Level] = []
+    start: list[Cell] = [(0, 0, 0)]
+    for k in range(limits.levels):
+        lv = decide_level(planes[k], k, box, start, limits)
+        levels.append(lv)
+        start = sorted([c for c, (t, _) in lv.cells.items() if t != "f"] + lv.undecided)
+        if planes[k] is None:
+            break
+    inherited = _area(box, [c for c, (t, _) in levels[0].cells.items() if t == "f"])
+    return {"parameters": [str(g) for g in scheme.ring.gens()],
+            "box": [[encode.rational(v) for v in side] for side in box],
+            "outer": None if b is None else {"box": [[encode.rational(v) for v in side] for side in b["box"]],
+                                             "matrix": b["strip_matrix"], "word": b["word"]},
+            "depth": limits.depth,
+            "levels": [level_entry(lv, box, inherited if lv.level else QQ(0)) for lv in levels],
+            "smoothest": smoothest(scheme, box, levels)}
