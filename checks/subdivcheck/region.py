@@ -237,9 +237,9 @@ def verify_level(parts: list | None, entry: dict, box: list[list[flint.fmpq]], d
             require(negative_on(words[ref], x0, x0 + wx, y0, y0 + wy),
                     f"cell {d} {i} {j}: the word's polynomial is not negative on it")
         totals[kind] += area / 4**d
-    if parts is None:  # sigma^(k+1) does not divide: C^k fails everywhere
-        totals["f"] = area
     fails = totals["f"] + sum((area / 4**c[0] for c in failing), flint.fmpq(0))
+    if parts is None:  # sigma^(k+1) does not divide the symbol: C^k fails (as for one parameter)
+        fails = area
     found = {"holds": totals["h"], "fails": fails, "noncontractive": totals["n"],
              "undecided": area - totals["h"] - fails}
     for name, value in found.items():

@@ -502,7 +502,7 @@ def level_entry(lv: Level, box: list[list[Any]], inherited: Any) -> dict:
             corners.setdefault(r, set()).update((x, y) for x in (x0, x1) for y in (y0, y1))
     total = (box[0][1] - box[0][0]) * (box[1][1] - box[1][0])
     by = {t: _area(box, [c for c, (u, _) in lv.cells.items() if u == t]) for t in "hfn"}
-    fails = by["f"] + inherited
+    fails = by["f"] + inherited if lv.divisible else total  # C^k fails where sigma^{k+1} does not divide
     return {
         "level": lv.level, "divisible": lv.divisible, "exhausted": lv.exhausted,
         "polytopes": [_polytope(lv.polytopes[k], corners[k]) for k in used_p],
@@ -613,8 +613,6 @@ def region(scheme: Scheme, limits: Limits = Limits(), box: list[list[Any]] | Non
         lv = decide_level(planes[k], k, box, start, limits)
         levels.append(lv)
         start = sorted([c for c, (t, _) in lv.cells.items() if t != "f"] + lv.undecided)
-        if planes[k] is None:
-            break
     inherited = _area(box, [c for c, (t, _) in levels[0].cells.items() if t == "f"])
     return {"parameters": [str(g) for g in scheme.ring.gens()],
             "box": [[encode.rational(v) for v in side] for side in box],
