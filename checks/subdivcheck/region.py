@@ -98,26 +98,29 @@ def _context() -> flint.fmpq_mpoly_ctx:
     return flint.fmpq_mpoly_ctx.get(("x", "y"), "lex")
 
 
-def word_polynomial(parts: list, entry: dict) -> flint.fmpq_mpoly:
+def word_polynomial(parts: list, entry: dict, charpolys: dict) -> flint.fmpq_mpoly:
     """``g`` of a failing word, checked to be ``det(r I - s T_w(x, y))`` with the threshold ``r >= 1``
     (both of total degree ``<= n |w|``, so equality on the integer points ``i + j <= n |w|`` is
-    identity). ``g < 0`` puts an odd number of real eigenvalues of ``s T_w`` above ``r``: ``rho > 1``."""
+    identity). ``g < 0`` puts an odd number of real eigenvalues of ``s T_w`` above ``r``: ``rho(T_w) > 1``.
+    ``charpolys`` caches the characteristic polynomials of ``s T_w`` at the points (words recur with
+    other thresholds)."""
     word, sign, r = [int(e) for e in entry["word"]], int(entry["sign"]), _q(entry["threshold"])
     require(sign in (1, -1) and bool(word) and all(0 <= e < len(parts) for e in word), "malformed failing word")
     require(r >= 1, f"the threshold {r} of word {word} is below 1")
     g = _context().from_dict({(int(i), int(j)): _q(c) for (i, j), c in entry["g"]})
-    n = parts[0][0].nrows()
-    bound = n * len(word)
+    bound = parts[0][0].nrows() * len(word)
     require(all(i + j <= bound for i, j in g.to_dict()), "the word's polynomial has too high a degree")
     for xv in range(bound + 1):
         for yv in range(bound + 1 - xv):
-            m = None
-            for e in word:
-                c, a, b = parts[e]
-                step = c + a * xv + b * yv
-                m = step if m is None else m * step
-            value = (m * sign).charpoly()(r)  # det(r I - s M)
-            require(g(flint.fmpq(xv), flint.fmpq(yv)) == value,
+            key = (tuple(word), sign, xv, yv)
+            if key not in charpolys:
+                m = None
+                for e in word:
+                    c, a, b = parts[e]
+                    step = c + a * xv + b * yv
+                    m = step if m is None else m * step
+                charpolys[key] = (m * sign).charpoly()
+            require(g(flint.fmpq(xv), flint.fmpq(yv)) == charpolys[key](r),  # det(r I - s M)
                     f"the polynomial of word {word} differs from det(r I - s T_w) at ({xv}, {yv})")
     return g
 
@@ -215,7 +218,8 @@ def verify_level(parts: list | None, entry: dict, box: list[list[flint.fmpq]], d
     require(entry["divisible"] == (parts is not None), "the divisibility of the symbol differs")
     cells = _cells(entry, depth) if parts is not None else []
     polytopes = [polytope_corners(parts, p) for p in entry["polytopes"]] if parts is not None else []
-    words = [coefficients(word_polynomial(parts, w)) for w in entry["words"]] if parts is not None else []
+    charpolys: dict = {}
+    words = [coefficients(word_polynomial(parts, w, charpolys)) for w in entry["words"]] if parts is not None else []
     seen: set[Cell] = set()
     inside_failing = {a for c in failing for a in _ancestors(c)}
     totals = {"h": flint.fmpq(0), "f": flint.fmpq(0), "n": flint.fmpq(0)}

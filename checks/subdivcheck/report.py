@@ -237,7 +237,8 @@ def figure_notes_tex(figures: list[F.Figure], messages: list[str]) -> str:
     """What the figures are drawn from, and what could not be drawn (said in the report)."""
     kinds = {"summary": "summaries", "overview": "family overviews", "eig": "eigenvalue moduli",
              "jsr": "JSR bounds", "limit": "basic limit functions",
-             "fail": "derivatives inside and outside a true range", "rows": "row ranges"}
+             "fail": "derivatives inside and outside a true range", "rows": "row ranges",
+             "region": "two-parameter regions"}
     made = [kinds[f.label.split(":")[1]] for f in figures]
     said = ", ".join(f"{made.count(k)} of {k}" for k in kinds.values() if k in made) or "none"
     out = [rf"Figures drawn from the certificates: {said}."]
