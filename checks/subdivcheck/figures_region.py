@@ -1,8 +1,9 @@
-"""The figure of one two-parameter family (issue 13): the studied box, every certified cell coloured
-by the highest level it is certified for (C^0 .. C^3), the cells where C^0 fails, the undecided rest,
-the algebraic curves ``g = 0`` of the level-0 failing words (sign changes on a grid), the axis slices and the
-smoothest member. Drawn with TikZ from the verdict entry's ``region`` and the certificate's
-``region``; :func:`region_figure` gives the ``tikzpicture``, :func:`write_region_pdf` a PDF file.
+"""The figure of one two-parameter family (issue 13): the studied box, coloured on a raster (so the
+picture stays small whatever the number of cells) by the highest level a certified cell gives each
+pixel (C^0 .. C^3), red where C^0 fails, white where undecided; the algebraic curves ``g = 0`` of the
+level-0 failing words where they cross the undecided band (sign changes on a grid); the axis slices
+(dashed); the smoothest member. Drawn with TikZ from the certificate's ``region``;
+:func:`region_figure` gives the ``tikzpicture``, :func:`write_region_pdf` a PDF file.
 """
 from __future__ import annotations
 
@@ -15,6 +16,7 @@ from pathlib import Path
 COLOURS = ("blue!15", "blue!35", "blue!60", "blue!85")  # C^0 .. C^3 certified
 FAILS, UNDECIDED = "red!25", "white"
 WIDTH, HEIGHT = 11.0, 7.0  # cm
+COLUMNS, ROWS = 176, 112  # the raster of the cells' colours (16 per cm)
 
 
 def _box(certificate_region: dict) -> list[list[Fraction]]:
@@ -25,17 +27,11 @@ def _cells(level: dict) -> list[tuple[int, int, int, str]]:
     return [(int(d), int(i), int(j), t) for d, i, j, t, _ in (c.split() for c in level["cells"])]
 
 
-def _rect(box: list[list[Fraction]], d: int, i: int, j: int) -> tuple[float, float, float, float]:
-    (x0, x1), (y0, y1) = box
-    wx, wy = (x1 - x0) / 2**d, (y1 - y0) / 2**d
-    return float(x0 + i * wx), float(y0 + j * wy), float(x0 + (i + 1) * wx), float(y0 + (j + 1) * wy)
-
-
 def _polynomial(terms: list) -> list[tuple[int, int, float]]:
     return [(int(i), int(j), float(Fraction(c))) for (i, j), c in terms]
 
 
-def _curve_points(terms: list, box: list[list[Fraction]], steps: int = 100) -> list[tuple[float, float]]:
+def _curve_points(terms: list, box: list[list[Fraction]], steps: int = 60) -> list[tuple[float, float]]:
     """Midpoints of the grid edges where ``g`` changes sign (the curve ``g = 0``, for drawing only)."""
     g = _polynomial(terms)
     (x0, x1), (y0, y1) = [[float(v) for v in side] for side in box]
@@ -64,6 +60,36 @@ def _curve_points(terms: list, box: list[list[Fraction]], steps: int = 100) -> l
     return points
 
 
+def _raster(cert: dict, box: list[list[Fraction]]) -> list[list[tuple[int, int, str]]]:
+    """Per raster row, the runs ``(start, end, colour)`` of the colour at each pixel centre: the highest
+    level whose certified cell contains it, else red where C^0 fails, else nothing (undecided)."""
+    depth = int(cert["depth"])
+    maps = [{(d, i, j): t for d, i, j, t in _cells(level)} for level in cert["levels"]]
+
+    def colour(u: float, v: float) -> str | None:
+        best = None
+        for k, cells in enumerate(maps):
+            for d in range(depth + 1):
+                t = cells.get((d, min(int(u * 2**d), 2**d - 1), min(int(v * 2**d), 2**d - 1)))
+                if t == "h":
+                    best = COLOURS[k]
+                elif t == "f" and k == 0:
+                    return FAILS
+        return best
+
+    rows = []
+    for r in range(ROWS):
+        runs: list[tuple[int, int, str]] = []
+        for c in range(COLUMNS):
+            fill = colour((c + 0.5) / COLUMNS, (r + 0.5) / ROWS)
+            if fill is not None and runs and runs[-1][1] == c and runs[-1][2] == fill:
+                runs[-1] = (runs[-1][0], c + 1, fill)
+            elif fill is not None:
+                runs.append((c, c + 1, fill))
+        rows.append(runs)
+    return rows
+
+
 def region_figure(entry: dict, certificate: dict) -> str:
     """The ``tikzpicture`` of one family (``entry``: the verdict entry, ``certificate``: the row's
     certificate; both carry ``region``)."""
@@ -76,17 +102,18 @@ def region_figure(entry: dict, certificate: dict) -> str:
         return f"({(x - x0) * sx:.2f},{(y - y0) * sy:.2f})"
 
     lines = [r"\begin{tikzpicture}", rf"\fill[{UNDECIDED}] {pt(x0, y0)} rectangle {pt(x1, y1)};"]
-    for level in cert["levels"]:  # the higher levels are drawn over the lower: the highest certified shows
-        k = int(level["level"])
-        for d, i, j, t in _cells(level):
-            a, b, c, e = _rect(box, d, i, j)
-            if t == "h":
-                lines.append(rf"\fill[{COLOURS[k]}] {pt(a, b)} rectangle {pt(c, e)};")
-            elif t == "f":
-                lines.append(rf"\fill[{FAILS}] {pt(a, b)} rectangle {pt(c, e)};")
-    for word in {json.dumps(w["g"]): w for w in cert["levels"][0]["words"]}.values():  # the C^0 boundary
-        for x, y in _curve_points(word["g"], box):
-            lines.append(rf"\fill[black] {pt(x, y)} circle (0.15pt);")
+    colour = _raster(cert, box)
+    for row, runs in enumerate(colour):  # runs of one colour per raster row: a bounded picture
+        for start, end, fill in runs:
+            a, c = x0 + (x1 - x0) * start / COLUMNS, x0 + (x1 - x0) * end / COLUMNS
+            b, e = y0 + (y1 - y0) * row / ROWS, y0 + (y1 - y0) * (row + 1) / ROWS
+            lines.append(rf"\fill[{fill}] {pt(a, b)} rectangle {pt(c, e)};")
+    filled = {(row, c) for row, runs in enumerate(colour) for start, end, _ in runs for c in range(start, end)}
+    dots = [pt(x, y) for word in {json.dumps(w["g"]): w for w in cert["levels"][0]["words"]}.values()
+            for x, y in _curve_points(word["g"], box)  # the curves of the C^0 failures, in the undecided band
+            if (min(int((y - y0) / (y1 - y0) * ROWS), ROWS - 1), min(int((x - x0) / (x1 - x0) * COLUMNS), COLUMNS - 1)) not in filled]
+    for k in range(0, len(dots), 200):
+        lines.append(r"\fill[black] " + " ".join(f"{d} circle (0.15pt)" for d in dots[k:k + 200]) + ";")
     if x0 < 0 < x1:
         lines.append(rf"\draw[dashed] {pt(0, y0)} -- {pt(0, y1)};")
     if y0 < 0 < y1:
