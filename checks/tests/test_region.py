@@ -150,3 +150,21 @@ def test_two_parameter_bad_input(name: str) -> None:
                             env=env, capture_output=True, text=True, timeout=600)
     assert result.returncode == 2, (result.stdout, result.stderr)
     assert message in result.stderr and "Traceback" not in result.stderr, result.stderr
+
+
+@pytest.mark.sage
+def test_two_parameter_analyzer_answers_and_plots(tmp_path) -> None:
+    """``--param a,b`` gives the region in ``--json`` (the verdict entry's form) and ``--plot`` a PNG."""
+    env = {**os.environ, "PYTHONPATH": str(ROOT / "checks"), "DOT_SAGE": str(ROOT / ".sage")}
+    plot = tmp_path / "region.png"
+    result = subprocess.run([sys.executable, "-m", "subdivcheck.cli", "analyze", "--arity", "2", f"--mask={MASK}",
+                             "--param", "a,b", "--box", "-1/4,1/4,-1/4,1/4", "--json", "--plot", str(plot)],
+                            env=env, capture_output=True, text=True, timeout=900)
+    assert result.returncode == 0, result.stderr
+    region = json.loads(result.stdout)["region"]
+    assert region["parameters"] == ["a", "b"] and region["box"] == [["-0.25", "0.25"], ["-0.25", "0.25"]]
+    assert sorted(region["levels"]) == ["0", "1", "2", "3"]
+    for level in region["levels"].values():
+        total = sum(float(level[f"{name}_area"]) for name in ("holds", "fails", "undecided"))
+        assert abs(total - 0.25) < 1e-4
+    assert plot.read_bytes()[:4] == b"\x89PNG"
