@@ -272,7 +272,8 @@ def figure_notes_tex(figures: list[F.Figure], messages: list[str]) -> str:
              "limit": ("figure of basic limit functions", "figures of basic limit functions"),
              "fail": ("derivative inside and outside a true range",
                       "derivatives inside and outside a true range"),
-             "rows": ("figure of row ranges", "figures of row ranges")}
+             "rows": ("figure of row ranges", "figures of row ranges"),
+             "region": ("figure of a two-parameter region", "figures of two-parameter regions")}
     made = [kinds[f.label.split(":")[1]][1] for f in figures]
     said = ", ".join(f"{made.count(k[1])} {k[made.count(k[1]) != 1]}" for k in kinds.values()
                      if k[1] in made) or "none"

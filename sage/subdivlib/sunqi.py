@@ -15,7 +15,7 @@ from typing import Any, Callable
 
 from sage.all__sagemath_modules import QQ, PolynomialRing
 
-from . import background, encode, leibniz, pseudo_spline, smoothness
+from . import background, encode, leibniz, pseudo_spline, region, smoothness
 from .definitions import Definitions, DefinitionError, Question, load_definitions
 from .derive import Analysis, Derived, criterion_cells, derive_claims, precision_certificate
 from .scheme import Scheme
@@ -335,6 +335,38 @@ def slice_jobs(question: Question, row: tuple[list[str], list]) -> list[tuple[Sc
     return [(scheme, k) for *_, scheme in slices for k in levels]
 
 
+def region_scheme(question: Question, base: Base) -> Scheme | None:
+    """The row as a scheme over ``QQ[p1, p2]`` when it has exactly two free parameters and a finite
+    mask (a family row in ``j`` is decided once, as the printed table it equals at the paper's ``j``)."""
+    order, target = int(question.options["perturbation"]), int(question.options["target"])
+    S, names, unknowns, solution, _ = solved_row(base, order, target)
+    if solution is None or base.family:
+        return None
+    T = S.substitute(solution)
+    free = [n for n in names if T.ring(n) not in unknowns]
+    if len(free) != 2:
+        return None
+    ring = PolynomialRing(QQ, free)
+    return Scheme(question.scheme, question.id, base.definition.arity, ring, {n: ring(c) for n, c in T.mask.items()})
+
+
+def _region(scheme: Scheme) -> dict:
+    return region.region(scheme)
+
+
+def region_data(questions: list[Question], bases: dict[str, Base], workers: int) -> dict[str, dict]:
+    """The ``region`` of every row with two free parameters (``region.region``), ``workers`` rows at a
+    time (the certificates do not depend on the number of workers)."""
+    schemes = {q.id: region_scheme(q, bases[q.scheme]) for q in questions if q.kind == "row_continuity"}
+    ids = sorted(k for k, s in schemes.items() if s is not None)
+    if workers > 1 and len(ids) > 1:
+        with multiprocessing.get_context("fork").Pool(workers) as pool:
+            bodies = pool.map(_region, [schemes[k] for k in ids], chunksize=1)
+    else:
+        bodies = [_region(schemes[k]) for k in ids]
+    return dict(zip(ids, bodies))
+
+
 def continuity_data(question: Question, row: tuple[list[str], list], certificates: dict[tuple, dict]) -> dict:
     """Convergence (``C^level``) of the schemes of a table row whose free parameters are called
     arbitrary. The region in several parameters is not described: the exact criterion
@@ -364,6 +396,7 @@ class Paper:
         self.bases = bases
         self.rows: dict[str, tuple] = {}
         self.certificates: dict[tuple, dict] = {}
+        self.regions: dict[str, dict] = {}  # claim id -> the region of a row with two free parameters
         self._solved: dict[tuple, dict] = {}
 
     def row(self, key: str, order: int, target: int) -> dict:
@@ -381,7 +414,8 @@ DERIVATIONS: dict[str, Callable[[Paper, Question, Base | None], dict]] = {
     "lemma": lambda paper, q, base: lemma_data(q, base),
     "row_continuity": lambda paper, q, base: {**continuity_data(q, paper.rows[q.id], paper.certificates),
                                               **row_solution(paper.row(q.scheme, int(q.options["perturbation"]),
-                                                                       int(q.options["target"])))},
+                                                                       int(q.options["target"]))),
+                                              **({"region": paper.regions[q.id]} if q.id in paper.regions else {})},
     # Riesenfeld (the introduction): checks/subdivcheck/kinds/background.py
     "bspline": lambda paper, q, base: background.bspline_data(q),
     # e.g. the pseudo-splines of the introduction
@@ -418,6 +452,7 @@ def derive(transcription: Path, out_dir: Path) -> int:
             raise
         raise DefinitionError(f"{transcription}: a row_continuity claim: {error}") from None
     paper.certificates = slice_certificates(jobs, min(2, os.cpu_count() or 1))
+    paper.regions = region_data(definitions.questions, paper.bases, min(2, os.cpu_count() or 1))
 
     def derive_one(q: Question) -> Derived:
         if q.kind == "unavailable":
