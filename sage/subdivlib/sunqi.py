@@ -339,7 +339,7 @@ def region_scheme(question: Question, base: Base) -> Scheme | None:
     """The row as a scheme over ``QQ[p1, p2]`` when it has exactly two free parameters and a finite
     mask (a family row in ``j`` is decided once, as the printed table it equals at the paper's ``j``)."""
     order, target = int(question.options["perturbation"]), int(question.options["target"])
-    S, names, unknowns, solution, _ = solved_row(base, order, target)
+    S, names, unknowns, solution, _, _ = solved_row(base, order, target)
     if solution is None or base.family:
         return None
     T = S.substitute(solution)
