@@ -188,6 +188,23 @@ def exact_sets(claim: dict[str, Any], cert: dict[str, Any] | None) -> ExactSets 
     return None
 
 
+def ends_tex(cert: dict[str, Any] | None) -> str:
+    """How the ends of the certified set were closed (issue 12), as text-mode LaTeX: each end a
+    parametric invariant polytope reaches (its product and number of vertices; the refutation
+    starts there), and each end left undecided with the prover's reason; empty when there is none."""
+    if cert and "ends" not in cert and len(cert.get("slices") or []) == 1:
+        cert = cert["slices"][0]
+    if not cert:
+        return ""
+    var = str(cert.get("parameter", "t"))
+    closed = [rf"${candidate_end(e['b'], var, False).tex}$ by a parametric polytope "
+              rf"($T_{{{''.join(str(x) for x in e['word'])}}}$, {len(e['vertices'])} vertices)"
+              for e in cert.get("ends") or []]
+    left = [rf"${candidate_end(e['b'], var, False).tex}$ undecided ({T.text(str(e['reason']))})"
+            for e in cert.get("open_ends") or []]
+    return "; ".join(closed + left)
+
+
 def short_decimal(end: End, up: bool) -> str:
     """An end for a compact line: a small fraction or words as they are, a long fraction as a
     decimal rounded inwards (so the shown interval lies inside the exact one)."""

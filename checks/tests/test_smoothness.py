@@ -131,7 +131,6 @@ def test_four_point_exact_sets(workspace):
                            key=lambda i: float(i["lo"]["decimal"]))
         for left, right in zip(intervals, intervals[1:]):  # consecutive, sharing an end closed on one side
             assert left["hi"]["exact"] == right["lo"]["exact"] and left["hi"]["closed"] != right["lo"]["closed"]
-        assert all(i["lo"]["closed"] and i["hi"]["closed"] for i in truth["holds"])
         assert all(not i["lo"]["closed"] and not i["hi"]["closed"] for i in truth["undecided"])
 
 
@@ -241,14 +240,15 @@ S32 = 'statement = "For 0 < theta < 1/4 the four-point scheme is C^1 for every i
 
 
 @pytest.mark.parametrize("claim,old,new,verdict", [
-    ("thm3.2", S32 + '{ set = "(0, 1/4)" }', S32 + '{ set = "(0, 1/8)" }', "open"),
+    ("thm3.2", S32 + '{ set = "(0, 1/4)" }', S32 + '{ set = "(0, 1/8)" }', "confirmed"),  # up to the exact end 0
     ("thm3.2", S32 + '{ set = "(0, 1/4)" }', S32 + '{ set = "(1/100, 3/16)" }', "confirmed"),
     ("thm3.2", S32 + '{ set = "(0, 1/4)" }', S32 + '{ set = "[1/100, 3/16]" }', "confirmed"),
     ("thm3.2", S32 + '{ set = "(0, 1/4)" }', S32 + '{ set = "(-1/8, 1/8)" }', "refuted"),
     ("thm3.1", S31 + '{ set = "(-1/2, 1/2)" }', S31 + '{ set = "(-1/2, 3/5)" }', "refuted"),
     ("thm3.1", S31 + '{ set = "(-1/2, 1/2)" }', S31 + '{ set = "(-1/2, 1/2) U (2, 3)" }', "refuted"),
     ("thm3.1", S31 + '{ set = "(-1/2, 1/2)" }', S31 + '{ set = "(-1/4, 1/4)" }', "confirmed"),
-    ("thm3.1", S31 + '{ set = "(-1/2, 1/2)" }', S31 + '{ set = "(-1/4, 1/2)" }', "open"),
+    ("thm3.1", S31 + '{ set = "(-1/2, 1/2)" }', S31 + '{ set = "(-1/4, 1/2)" }', "confirmed"),  # up to 1/2
+    ("thm3.1", S31 + '{ set = "(-1/2, 1/2)" }', S31 + '{ set = "(-1/2, 1/4)" }', "open"),  # -1/2: undecided
 ])
 def test_published_range_changes_verdict(workspace, claim, old, new, verdict):
     workspace.edit_transcription(old, new)

@@ -60,7 +60,7 @@ class Analysis:
     @lru_cache(maxsize=None)
     def continuity(self, level: int) -> dict:
         """The continuity certificate body at ``level`` (shared by the claims that need it)."""
-        return smoothness.certificate(self.scheme, level, criterion_cells(self, level), self.special())
+        return smoothness.certificate(self.scheme, level, criterion_cells(self, level), self.special(), ends=True)
 
 
 def _factorization_data(f) -> dict:

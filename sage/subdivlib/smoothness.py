@@ -23,7 +23,7 @@ from typing import Any
 import numpy as np
 from sage.all__sagemath_modules import QQ, QQbar, PolynomialRing
 
-from . import contraction, encode, jsr
+from . import contraction, encode, jsr, parametric
 from .criterion import roots_inside
 from .refutation import WordCells, charpoly, not_stable_at, refuted_intervals, word_cells
 from .scheme import Scheme
@@ -280,8 +280,9 @@ def holder_entry(h: dict) -> dict:
 
 
 def continuity(scheme: Scheme, level: int, criterion_cells: list[tuple[Any, Any]],
-               special: dict[Any, int], limits: Limits = Limits()) -> dict[str, Any]:
-    """Everything the certificate of a continuity claim holds, as Sage objects (``derive`` encodes)."""
+               special: dict[Any, int], limits: Limits = Limits(), ends: bool = False) -> dict[str, Any]:
+    """Everything the certificate of a continuity claim holds, as Sage objects (``derive`` encodes);
+    ``ends``: also the parametric segments up to the exact ends (``parametric``)."""
     ds = difference_scheme(scheme, level)
     result: dict[str, Any] = {"ds": ds, "refutations": [], "cover": Cover(), "window": None,
                               "holder": [h for v, k in sorted(special.items())
@@ -299,6 +300,7 @@ def continuity(scheme: Scheme, level: int, criterion_cells: list[tuple[Any, Any]
                               (window[1] - window[0]) / limits.scan_points))
     result["outside"] = [[outside_count(cells.charpoly, s) if r else None
                           for s, r in zip(cells.samples, cells.refuted)] for cells in refutations]
+    result["ends"] = parametric.close_ends(ds, merged(result["cover"].pieces), refutations, length) if ends else []
     return result
 
 
@@ -334,9 +336,9 @@ def _refutation(cells: WordCells, outside: list[int | None]) -> dict:
 
 
 def certificate(scheme: Scheme, level: int, criterion_cells: list[tuple[Any, Any]],
-                special: dict[Any, int], limits: Limits = Limits()) -> dict[str, Any]:
+                special: dict[Any, int], limits: Limits = Limits(), ends: bool = False) -> dict[str, Any]:
     """The JSON body of a continuity certificate (checks/FORMAT.md)."""
-    data = continuity(scheme, level, criterion_cells, special, limits)
+    data = continuity(scheme, level, criterion_cells, special, limits, ends)
     ds, cover = data["ds"], data["cover"]
     body: dict[str, Any] = {
         "level": level, "divisible": ds is not None,
@@ -355,6 +357,9 @@ def certificate(scheme: Scheme, level: int, criterion_cells: list[tuple[Any, Any
         "refutations": [_refutation(c, o) for c, o in zip(data["refutations"], data["outside"])],
         "pieces": [_piece(p) for p in cover.pieces],
         "certified": [[encode.rational(lo), encode.rational(hi)] for lo, hi in merged(cover.pieces)],
+        "ends": [parametric.segment_entry(e.attempt.segment) for e in data["ends"] if e.attempt.segment],
+        "open_ends": [{"b": encode.algebraic(e.b), "side": e.side, "reason": e.attempt.reason}
+                      for e in data["ends"] if e.attempt.segment is None],
     })
     return body
 

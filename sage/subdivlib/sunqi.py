@@ -277,8 +277,8 @@ def _key(scheme: Scheme, level: int) -> tuple:
 
 
 def _slice_certificate(job: tuple[Scheme, int]) -> dict:
-    scheme, level = job
-    return smoothness.certificate(scheme, level, criterion_cells(Analysis(scheme), level), {})
+    scheme, level = job  # the rows' claims are on convergence: the exact ends at level 0 only
+    return smoothness.certificate(scheme, level, criterion_cells(Analysis(scheme), level), {}, ends=level == 0)
 
 
 def row_slices(question: Question, base: Base) -> tuple[list[str], list[tuple[int | None, str, list[str], Scheme]]]:

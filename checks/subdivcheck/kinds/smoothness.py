@@ -23,7 +23,8 @@ from functools import lru_cache
 import flint
 import sympy
 
-from .. import exact
+from .. import exact, parametric
+from ..parametric import simplest_between
 from ..difference import Difference, difference, not_stable, outside_count, require, scaled, verify_piece, word_product
 from ..exact import Algebraic, CertificateError, fq
 from ..expr import Node, to_sympy
@@ -216,17 +217,6 @@ def meets(lower: list[Number | None], upper: list[Number | None]) -> bool:
     return all(lo is None or hi is None or less(lo, hi) for lo in lower for hi in upper)
 
 
-def simplest_between(lo: Fraction, hi: Fraction) -> Fraction:
-    """A simple rational strictly inside ``(lo, hi)`` (continued fractions)."""
-    integer = lo.__floor__() + 1
-    if integer < hi:
-        return Fraction(integer)
-    whole = lo.__floor__()
-    low, high = lo - whole, hi - whole
-    y = (1 / high).__floor__() + 1 if low == 0 else simplest_between(1 / high, 1 / low)
-    return whole + 1 / Fraction(y)
-
-
 def witness(lower: list[Number | None], upper: list[Number | None]) -> Fraction:
     """A simple rational strictly inside every ``(lower_i, upper_i)`` (they are known to meet)."""
     for digits in (10, 30, 80):
@@ -305,7 +295,7 @@ def verify(scheme: SchemeEntry, certificate: dict) -> dict:
     t = sympy.Symbol(scheme.parameter)
     d = difference(scheme, level)
     require(certificate["divisible"] == (d is not None), "the divisibility of the symbol by sigma^(k+1) differs")
-    facts: dict = {"level": level, "difference": d, "pieces": [], "refuted": [], "words": [],
+    facts: dict = {"level": level, "difference": d, "pieces": [], "refuted": [], "words": [], "ends": [],
                    "holder": [verify_holder(scheme, h) for h in certificate["holder"]]}
     if d is None:
         return facts
@@ -322,7 +312,29 @@ def verify(scheme: SchemeEntry, certificate: dict) -> dict:
                      for pair in certificate["certified"]]
     require(claimed_union == merged(facts["pieces"]),
             "the certified union differs from the union of the verified pieces (a piece is missing or altered)")
+    facts["ends"] = [parametric.verify_segment(d, entry, scheme.parameter, f"parametric end {i}")
+                     for i, entry in enumerate(certificate.get("ends", []))]
     return facts
+
+
+def holds_intervals(facts: dict, parts: list[tuple[Fraction, Fraction]]) -> list[tuple[End, End]]:
+    """The certified parts, closed, each extended by the parametric segments that start inside it to
+    their end ``b``, open there (``parametric``: ``C^k`` on ``[c, b)``)."""
+    result = []
+    used = 0
+    for a, b in parts:
+        lo, hi = (a, True), (b, True)
+        for segment in facts.get("ends", []):
+            c = _frac(segment.c)
+            if a <= c <= b:
+                used += 1
+                if segment.side == "hi":
+                    lo, hi = lo, (segment.b, False)
+                else:
+                    lo, hi = (segment.b, False), hi
+        result.append((lo, hi))
+    require(used == len(facts.get("ends", [])), "a parametric segment does not start inside a certified piece")
+    return result
 
 
 def _sympy(p: flint.fmpq_poly, t: sympy.Symbol) -> sympy.Expr:
@@ -363,12 +375,21 @@ def refutations_in(facts: dict, name: str, lo: Number | None, hi: Number | None)
     return found
 
 
-def inside(parts: list[tuple[Fraction, Fraction]], lo: Number | None, hi: Number | None) -> bool:
-    """Whether the published component with ends ``lo < hi`` lies in one closed part."""
+def inside(holds: list[tuple[End, End]], component: tuple) -> bool:
+    """Whether the published component ``(closed_lo, lo, hi, closed_hi)`` lies in one interval of ``holds``."""
+    closed_lo, lo_node, hi_node, closed_hi = component
+    lo, hi = published_end(lo_node), published_end(hi_node)
     if lo is None or hi is None:
         return False
-    return any(not less(lo, Number(sympy.Rational(a.numerator, a.denominator)))
-               and not less(Number(sympy.Rational(b.numerator, b.denominator)), hi) for a, b in parts)
+    for (a, a_closed), (b, b_closed) in holds:
+        if a is None or b is None:
+            continue
+        left, right = _number(a), _number(b)
+        lo_ok = less(left, lo) or (not less(lo, left) and (a_closed or not closed_lo))
+        hi_ok = less(hi, right) or (not less(right, hi) and (b_closed or not closed_hi))
+        if lo_ok and hi_ok:
+            return True
+    return False
 
 
 def compare(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome:
@@ -379,11 +400,12 @@ def compare(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome:
     parts = merged(facts["pieces"])
     derived = derived_text(facts, parts, name)
     refutations, full = [], bool(published)
-    for _, lo_node, hi_node, _ in published:
-        lo, hi = published_end(lo_node), published_end(hi_node)
+    holds = holds_intervals(facts, parts) if facts["difference"] is not None else []
+    for component in published:
+        lo, hi = published_end(component[1]), published_end(component[2])
         refutations += refutations_in(facts, name, lo, hi)
-        full = full and inside(parts, lo, hi)
-    certified = " U ".join(f"[{a}, {b}]" for a, b in parts) or "nothing"
+        full = full and inside(holds, component)
+    certified = holds_text(facts, parts, name) or "nothing"
     if refutations and (k == 0 or stability is not None):
         verdict = "refuted"
         note = (f"C^{k} fails: " + "; ".join(refutations) + f" (necessity of the criterion: {stability}). "
@@ -394,12 +416,12 @@ def compare(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome:
                 "stable shifts of the basic limit function are not certified for this mask.")
     else:
         verdict = "confirmed" if full else "open"
-        note = (f"JSR < 1 certified on {certified} ({len(facts['pieces'])} polytope pieces); nothing in the "
-                f"published set is refuted. Derived: {derived}.")
+        note = (f"JSR < 1 certified on {certified} ({len(facts['pieces'])} polytope pieces, "
+                f"{len(facts['ends'])} parametric end segments); nothing in the published set is refuted. "
+                f"Derived: {derived}.")
         if verdict == "open":
-            note += (" The published set is not inside the certified set: the slivers between the pieces "
-                     "and the refuted cells, where the JSR tends to 1, are undecided (no fixed polytope "
-                     "norm is below 1 up to a parameter where the JSR is 1).")
+            note += (" The published set is not inside the certified set: the slivers between the certified "
+                     "and the refuted sets are undecided (see the certificate's open_ends for why).")
     holder = "; ".join(text for _, text in facts["holder"])
     if holder:
         note += f" Hoelder exponent -log_{scheme.arity} JSR(m/sigma^n) at {name} = {holder}."
@@ -437,7 +459,7 @@ def truth(facts: dict, parts: list[tuple[Fraction, Fraction]], name: str, necess
     ends; none where the criterion is not known to be necessary) and ``undecided`` (the complement),
     each a sorted list of disjoint intervals."""
     k = facts["level"]
-    holds = [((Fraction(a), True), (Fraction(b), True)) for a, b in parts]
+    holds = holds_intervals(facts, parts)
     if facts["difference"] is None:
         fails = [((None, False), (None, False))] if necessary else []
         holds = []
@@ -498,11 +520,20 @@ def refuted_union(cells: list[tuple[Algebraic | None, Algebraic | None]]) -> lis
     return [(lo, hi) for lo, hi in result]
 
 
+def holds_text(facts: dict, parts: list[tuple[Fraction, Fraction]], name: str) -> str:
+    """The certified set: closed pieces, extended to open algebraic ends by the parametric segments."""
+    texts = []
+    for (lo, lo_closed), (hi, hi_closed) in holds_intervals(facts, parts):
+        ends = [str(x) if isinstance(x, Fraction) else _approx(x, 0, name) for x in (lo, hi)]
+        texts.append(f"{'[' if lo_closed else '('}{ends[0]}, {ends[1]}{']' if hi_closed else ')'}")
+    return " U ".join(texts)
+
+
 def derived_text(facts: dict, parts: list[tuple[Fraction, Fraction]], name: str) -> str:
     k = facts["level"]
     if facts["difference"] is None:
         return f"not C^{k} except at special values (sigma_a^{k + 1} does not divide m(z))"
-    certified = " U ".join(f"[{a}, {b}]" for a, b in parts) or "{}"
+    certified = holds_text(facts, parts, name) or "{}"
     cells = refuted_union([(lo, hi) for lo, hi, _, _ in facts["refuted"]])
     refuted = " U ".join(_cell_text(lo, hi, name) for lo, hi in cells) or "{}"
     return f"C^{k} certified on {certified}; not C^{k} on {refuted}"

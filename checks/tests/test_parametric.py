@@ -1,0 +1,96 @@
+"""Parametric invariant polytopes (issue #12): the exact ends of the four-point scheme's C^0 and C^1 sets,
+and one corruption per part of a segment certificate, each caught by the check that names it.
+
+Pinned facts (the literature, not this code): the four-point scheme is C^1 exactly for
+0 < theta < theta*, theta* the real root of 32 theta^3 + 4 theta - 1 (Hechler, Moessner and Reif 2009),
+and C^0 for theta < 1/2 up to 1/2 (Dyn, Gregory and Levin 1987: the JSR of the C^0 difference scheme is
+2 theta near 1/2).
+"""
+from __future__ import annotations
+
+import pytest
+
+C = "huang2006:"
+
+
+def _segment(d: dict, side: str) -> dict:
+    return next(e for e in d["ends"] if e["side"] == side)
+
+
+def _shift_coefficient(poly: dict, value: str = "1/3") -> None:
+    """Change the first non-zero coefficient of a polynomial in [mu, t]."""
+    for row in poly["coeffs"]:
+        for j, c in enumerate(row):
+            if c != "0":
+                row[j] = value if c != value else "1/5"
+                return
+
+
+def _times_rho_minus_two(poly: dict) -> None:
+    """``p (rho - 2)``: still monic in ``rho``, no longer irreducible."""
+    from fractions import Fraction
+    rows = [[Fraction(c) for c in row] for row in poly["coeffs"]] + [[]]
+    width = max(len(r) for r in rows)
+    rows = [r + [Fraction(0)] * (width - len(r)) for r in rows]
+    product = [[(rows[i - 1][j] if i else 0) - 2 * rows[i][j] for j in range(width)] for i in range(len(rows))]
+    poly["coeffs"] = [[str(c) for c in row] for row in product]
+
+
+def _first_nonzero(polys: list[dict]) -> dict:
+    return next(p for p in polys if p["coeffs"])
+
+
+def test_four_point_ends_are_closed(workspace):
+    assert workspace.check(C + "thm3.1", C + "thm3.2", C + "sec2.2.dyn_c1") == 0
+    v = workspace.verdicts()
+    c1 = v[C + "thm3.2"]["truth"]
+    assert c1["undecided"] == []
+    (holds,) = c1["holds"]
+    assert (holds["lo"]["exact"], holds["lo"]["closed"]) == ("0", False)
+    assert holds["hi"]["exact"].startswith("the root of 32*theta^3 + 4*theta - 1 in [") and not holds["hi"]["closed"]
+    assert v[C + "thm3.2"]["verdict"] == "refuted"  # printed (0, 1/4), exact (0, theta*)
+    assert v[C + "sec2.2.dyn_c1"]["verdict"] == "confirmed"
+    c0 = v[C + "thm3.1"]["truth"]
+    assert c0["holds"][0]["hi"] == {"exact": "1/2", "decimal": "0.5", "closed": False}
+
+
+CORRUPTIONS = {  # name -> (claim, side of the segment, change, the check that must catch it)
+    "a vertex": ("thm3.2", "hi", lambda s: _shift_coefficient(_first_nonzero(s["vertices"][3]["u"])),
+                 "the identity sum N_j W_j = D T_e v_i fails"),
+    "a vertex's power of mu": ("thm3.2", "lo", lambda s: s["vertices"][2].__setitem__("k", 0),
+                               "the identity sum N_j W_j = D T_e v_i fails"),
+    "a coefficient N_j": ("thm3.2", "hi", lambda s: _shift_coefficient(_first_nonzero(s["combinations"][1][2]["N"])),
+                          "T_1 v_2: the identity sum N_j W_j = D T_e v_i fails"),
+    "the denominator D": ("thm3.1", "hi", lambda s: _shift_coefficient(s["combinations"][0][4]["D"]),
+                          "T_0 v_4: the identity sum N_j W_j = D T_e v_i fails"),
+    "p altered": ("thm3.2", "hi", lambda s: _shift_coefficient(s["p"], "-33"), "mu(c) is not in (0, 1)"),
+    "p reducible": ("thm3.2", "hi", lambda s: _times_rho_minus_two(s["p"]), "p is not irreducible"),
+    "the branch index": ("thm3.2", "hi", lambda s: s.__setitem__("branch", 0), "mu(c) is not in (0, 1)"),
+    "the isolating interval of b": ("thm3.2", "hi", lambda s: s["b"].__setitem__("interval", ["0", "1/8"]),
+                                    "does not isolate one root"),
+    "c beyond b": ("thm3.2", "lo", lambda s: s.__setitem__("c", "-1/64"), "c does not lie on the stated side of b"),
+    "a support": ("thm3.2", "hi", lambda s: s["combinations"][0][5].__setitem__("support", [0, 0, 1, 2]),
+                  "T_0 v_5: support [0, 0, 1, 2] is malformed"),
+    "a segment dropped": ("thm3.2", None, lambda d: d["ends"].remove(_segment(d, "lo")), None),
+}
+
+
+def _apply(side: str | None, change):
+    if side is None:
+        return change
+    return lambda d: change(_segment(d, side))
+
+
+@pytest.mark.parametrize("name", sorted(n for n, v in CORRUPTIONS.items() if v[3] is not None))
+def test_corrupt_segment_is_rejected(workspace, capsys, name):
+    claim, side, change, check = CORRUPTIONS[name]
+    workspace.reject(C + claim, _apply(side, change), check, capsys)
+
+
+def test_a_dropped_segment_leaves_the_end_undecided(workspace):
+    """Without its segment an end is undecided again, and the verdict of a statement up to it is open."""
+    claim, side, change, _ = CORRUPTIONS["a segment dropped"]
+    workspace.edit_certificate(C + "sec2.2.dyn_c1", _apply(side, change))
+    assert workspace.check(C + "sec2.2.dyn_c1") == 0
+    entry = workspace.verdicts()[C + "sec2.2.dyn_c1"]
+    assert entry["verdict"] == "open" and entry["truth"]["undecided"]
