@@ -134,6 +134,39 @@ def _complete(points: np.ndarray, preferred: list[int]) -> list[int] | None:
     return None
 
 
+def cofactor_matrix(columns: list[list[Any]], p: Any) -> tuple[list[list[Any]], Any]:
+    """The signed cofactors ``C[r][j]`` of the matrix with these columns and its determinant, mod ``p``
+    (Laplace expansion over row subsets, reducing every product: the entries stay small). Cramer's
+    numerator for column ``j`` replaced by ``y`` is ``sum_r C[r][j] y_r``."""
+    n = len(columns)
+    cofactors = [[None] * n for _ in range(n)]
+    for j in range(n):
+        minors = {(): p.parent()(1)}
+        for column in columns[:j] + columns[j + 1:]:
+            following: dict[tuple[int, ...], Any] = {}
+            for rows, minor in minors.items():
+                for r in range(n):
+                    if r not in rows:
+                        key = tuple(sorted(rows + (r,)))
+                        sign = -1 if sum(1 for x in rows if x > r) % 2 else 1
+                        following[key] = following.get(key, 0) + (sign * column[r] * minor).reduce([p])
+            minors = following
+        for r in range(n):
+            rest = tuple(x for x in range(n) if x != r)
+            cofactors[r][j] = (-1) ** (r + j) * minors[rest]
+    determinant = sum((cofactors[r][0] * columns[0][r] for r in range(n)), p.parent()(0)).reduce([p])
+    return cofactors, determinant
+
+
+def _branch_float(p: Any, index: int, t: float) -> float | None:
+    real = sorted(r.real for r in np.roots([float(c(t)) for c in reversed(p.list())]) if abs(r.imag) < 1e-9)
+    return real[index] if index < len(real) else None
+
+
+def _evaluate(u: list[Any], k: int, t: float, mu: float) -> np.ndarray:
+    return np.array([sum(float(c(t)) * mu**i for i, c in enumerate(x.list())) for x in u]) / mu**k
+
+
 def _same(u: list[Any], k: int, v: list[Any], l: int, p: Any) -> bool:
     """``u / mu^k = +-v / mu^l`` exactly (mod ``p``)."""
     mu = p.parent().gen()
@@ -218,11 +251,10 @@ class Prover:
              seeds: list[list[Any]]) -> tuple[list[tuple[list[Any], int]], np.ndarray] | None:
         """The vertices: the seeds (``k = 0``, normalised to max norm 1 at ``t``) and their images
         ``T_e v / mu`` that lie outside the current polytope (floats at ``t``, exact vectors alongside)."""
-        branch_mu = sorted(r.real for r in np.roots([float(c(t)) for c in reversed(p.list())])
-                           if abs(r.imag) < 1e-9)[index]
+        branch_mu = _branch_float(p, index, t)
 
         def evaluate(u: list[Any], k: int) -> np.ndarray:
-            return np.array([sum(float(c(t)) * branch_mu**i for i, c in enumerate(x.list())) for x in u]) / branch_mu**k
+            return _evaluate(u, k, t, branch_mu)
 
         exact, points = [], []
         self.identities: dict[tuple[int, int], int] = {}
@@ -254,34 +286,61 @@ class Prover:
                         return None
         return exact, np.array(points).T
 
-    def combinations(self, p: Any, exact: list[tuple[list[Any], int]], points: np.ndarray, mu: float,
-                     t: float) -> list[list[tuple[list[int], list[Any], Any]]] | None:
+    def combinations(self, p: Any, index: int, exact: list[tuple[list[Any], int]], points: np.ndarray, mu: float,
+                     t: float, probes: list[float]) -> list[list[tuple[list[int], list[Any], Any]]] | None:
+        """The supports (floats at ``t``, tree edges on their identity), checked in floats at the
+        ``probes``, then Cramer's cofactors exactly (``None``: none found)."""
         n = points.shape[0]
         if np.linalg.matrix_rank(points) < n:
             return None
         top = max(k for _, k in exact) + 1
         mu_ring = self.ring.gen()
         columns = [[(x * mu_ring ** (top - k)) % p for x in u] for u, k in exact]
-        result, cache = [], {}
-        flat_p = self.flat(p)
+        supports = []
         for e, m in enumerate(self.floats(t)):
             per_e = []
-            for i, (u, k) in enumerate(exact):
+            for i in range(len(exact)):
                 _, support = jsr.minimal_norm(points, m @ points[:, i] / mu)
                 if (e, i) in self.identities:
                     support = _complete(points, [self.identities[(e, i)]] + (support or []))
                 if support is None or len(set(support)) < n:
                     return None
+                per_e.append(support)
+            supports.append(per_e)
+        if not all(self.plausible(p, index, exact, supports, x) for x in probes):
+            return None
+        result, cache = [], {}
+        flat_p = self.flat(p)
+        for e, per_e in enumerate(supports):
+            result.append([])
+            for i, ((u, k), support) in enumerate(zip(exact, per_e)):
                 y = [self.flat((x * mu_ring ** (top - k - 1)) % p) for x in self.mats[e] * vector(self.ring, u)]
                 key = tuple(support)
                 if key not in cache:
-                    w = matrix(self.flat_ring, [[self.flat(columns[j][r]) for j in support] for r in range(n)])
-                    cache[key] = (w.adjugate().apply_map(lambda x: x.reduce([flat_p])), w.det().reduce([flat_p]))
-                adjugate, d = cache[key]
-                cofactors = [self.nested(sum(a * b for a, b in zip(row, y)).reduce([flat_p])) for row in adjugate.rows()]
-                per_e.append((list(support), cofactors, self.nested(d)))
-            result.append(per_e)
+                    cache[key] = cofactor_matrix([[self.flat(x) for x in columns[j]] for j in support], flat_p)
+                minors, d = cache[key]
+                cofactors = [self.nested(sum((minors[r][j] * y[r] for r in range(n)), self.flat_ring(0)).reduce([flat_p]))
+                             for j in range(n)]
+                result[-1].append((list(support), cofactors, self.nested(d)))
         return result
+
+    def plausible(self, p: Any, index: int, exact: list[tuple[list[Any], int]], supports: list[list[list[int]]],
+                  t: float) -> bool:
+        """In floats at ``t``: every combination on its support has ``sum |lambda| <= 1`` (up to rounding);
+        a cheap test before the exact cofactors."""
+        mu = _branch_float(p, index, t)
+        if mu is None:
+            return False
+        points = np.array([_evaluate(u, k, t, mu) for u, k in exact]).T
+        for m, per_e in zip(self.floats(t), supports):
+            for i, support in enumerate(per_e):
+                try:
+                    coefficients = np.linalg.solve(points[:, support], m @ points[:, i] / mu)
+                except np.linalg.LinAlgError:
+                    return False
+                if np.abs(coefficients).sum() > 1 + 1e-6:
+                    return False
+        return True
 
 
 def check(segment: Segment) -> str | None:
@@ -342,9 +401,10 @@ def close_end(ds: DifferenceScheme, b: RealAlgebraic, c: Any, length: int, prove
         if grown is None:
             continue
         exact, points = grown
-        combos = prover.combinations(p, exact, points, rho, t)
+        probes = [fc + (fb - fc) * s for s in (0.0, 0.25, 0.75)]
+        combos = prover.combinations(p, index, exact, points, rho, t, probes)
         if combos is None:
-            reason = "the vertices do not span R^n or a support is degenerate"
+            reason = "no support holds on the whole segment (floats) or the vertices do not span R^n"
             continue
         segment = Segment(lo, hi, open_end, word, sign, p, index, exact, combos)
         failure = check(segment)

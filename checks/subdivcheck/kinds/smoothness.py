@@ -9,7 +9,9 @@ masks, where ``phi(n) = delta_n`` makes the shifts independent, and for B-spline
 - *refuted cells*: open cells between the real roots of the crossing polynomials of a product
   ``T_w`` where ``rho(T_w) >= 1`` (the cell ends are where ``rho(T_w)`` reaches 1: sharp boundaries);
 - Hoelder exponents ``-log_a JSR(m / sigma^n)`` at the special values, as intervals.
-The exact sets (``truth``, issue #12): ``holds``, the union of the pieces (closed); ``fails``, the
+- *parametric segments* (``parametric``): ``C^k`` on ``[c, b)`` up to an end ``b`` where the JSR reaches 1.
+The exact sets (``truth``, issue #12): ``holds``, the union of the pieces (closed), extended by the
+segments to their ends (open); ``fails``, the
 union of the refuted cells, closed at finite ends (``rho(T_w)`` is continuous, so it is ``>= 1`` at an
 end too; only where the criterion is necessary, i.e. with stable shifts); ``undecided``, the rest.
 Verdict on a published set: ``refuted`` where it meets a refuted cell (with a rational witness),
