@@ -36,7 +36,7 @@ from .algebraic import RealAlgebraic, real_roots_of, simplest_between
 from .refutation import word_product
 from .transition import DifferenceScheme
 
-MAX_VERTICES = 60
+MAX_VERTICES = 32  # every end closed so far needs at most 20; the growth beyond is the costly failure
 MAX_SIZE = 6  # the largest order of the transition matrices attempted
 SEED_RATIO = 0.9  # seeds: eigenvalues of some T_e of modulus above this fraction of mu at b
 MARGIN = 1e-7  # an image this close to the boundary becomes a vertex
