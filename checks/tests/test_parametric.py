@@ -94,3 +94,18 @@ def test_a_dropped_segment_leaves_the_end_undecided(workspace):
     assert workspace.check(C + "sec2.2.dyn_c1") == 0
     entry = workspace.verdicts()[C + "sec2.2.dyn_c1"]
     assert entry["verdict"] == "open" and entry["truth"]["undecided"]
+
+
+def test_the_report_says_how_each_end_was_closed():
+    """The exact-sets table names, per end, the parametric polytope (product, vertices) or why the end is
+    left undecided, from the certificate."""
+    import json
+    from pathlib import Path
+
+    from subdivcheck.report_exact import ends_tex
+
+    root = Path(__file__).resolve().parents[2]
+    text = ends_tex(json.loads((root / "proofs" / "huang2006" / "thm3.2.json").read_text()))
+    assert text.count("by a parametric polytope") == 2 and "$T_{01}$" in text and "$T_{0}$" in text
+    text = ends_tex(json.loads((root / "proofs" / "huang2006" / "thm3.1.json").read_text()))
+    assert "by a parametric polytope" in text and "undecided" in text

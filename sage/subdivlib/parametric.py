@@ -25,7 +25,7 @@ the cell ends too. Floats only choose ``w``, the vertex words and the supports.
 from __future__ import annotations
 
 import itertools
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -58,8 +58,7 @@ class Segment:
 @dataclass
 class Attempt:
     segment: Segment | None = None
-    reason: str = ""
-    notes: list[str] = field(default_factory=list)
+    reason: str = ""  # why no segment was found
 
 
 def _aa(x: Any) -> Any:
@@ -192,6 +191,7 @@ class Prover:
         return self.flat_ring({(i, j): a for i, c in enumerate(f.list()) for j, a in enumerate(c.list()) if a})
 
     def nested(self, f: Any) -> Any:
+        """The inverse of ``flat``."""
         t = self.base.gen()
         mu = self.ring.gen()
         return sum((a * mu**i * t**j for (i, j), a in f.dict().items()), self.ring(0))
