@@ -16,7 +16,8 @@ the signs ``s`` are fixed, and ``h = s_D D - sum s_j N_j`` is decided at one rat
 cell of its own resultant (equality is allowed; by continuity the cell ends follow). Then
 ``T_e P(t) subset mu(t) P(t)`` for the full-dimensional ``P(t) = absconv(v_i(t))``, so ``JSR(t) <= mu(t)``,
 and ``0 < mu < 1`` on ``[c, b)`` (``p(1, t)``, ``p(0, t)`` root-free there, ``0 < mu(c) < 1``) gives
-``C^k`` on ``[c, b)``. Samples are rational; ``mu`` at a sample is isolated by Sturm bisection. Nothing
+``C^k`` on ``[c, b)``. As ``p`` divides ``det(T_w - s rho^L I)`` (checked), ``s mu^L`` is an eigenvalue of
+``T_w``, so ``JSR(t) = mu(t)`` exactly there. Samples are rational; ``mu`` at a sample is isolated by Sturm bisection. Nothing
 is searched or solved: the resultants, determinant and root isolation are computations.
 """
 from __future__ import annotations
@@ -297,7 +298,7 @@ def verify_segment(d, entry: dict, name: str, where: str) -> Closed:
     try:
         c, b, side = fq(entry["c"]), algebraic(entry["b"]), str(entry["side"])
         index, raw_vertices, raw_combinations = int(entry["branch"]), entry["vertices"], entry["combinations"]
-        word = tuple(int(e) for e in entry["word"])
+        word, sign = tuple(int(e) for e in entry["word"]), int(entry["sign"])
     except (KeyError, TypeError, ValueError) as error:
         raise CertificateError(f"{where}: malformed segment ({error})") from None
     segment = Segment(c, b, side)
@@ -312,6 +313,14 @@ def verify_segment(d, entry: dict, name: str, where: str) -> Closed:
                  f"{where}: disc_mu p has a root on [c, b): the branch is not fixed by its index")
     for bound in (1, 0):
         _require(segment.root_free(at_mu(p, bound)), f"{where}: mu(t) = {bound} has a root on [c, b)")
+    _require(sign in (1, -1) and word and all(0 <= e < len(d.matrices) for e in word), f"{where}: malformed word or sign")
+    product = [[_lift(x) for x in row] for row in d.matrices[word[0]]]
+    for e in word[1:]:
+        product = [[sum((a * _lift(d.matrices[e][r][j]) for r, a in enumerate(row)), CTX.from_dict({})) % p
+                    for j in range(d.size)] for row in product]
+    shifted = [[x - (sign * MU ** len(word) if r == j else 0) for j, x in enumerate(row)] for r, row in enumerate(product)]
+    _require(determinant([[shifted[r][j] for r in range(d.size)] for j in range(d.size)], p) == 0,
+             f"{where}: s mu^L is no eigenvalue of T_w (p does not divide det(T_w - s rho^L I))")
     branch = Branch(p, index)
     _require(branch.sign(MU - 1, c) < 0 and branch.sign(MU, c) > 0, f"{where}: mu(c) is not in (0, 1)")
     size = d.size

@@ -63,7 +63,7 @@ CORRUPTIONS = {  # name -> (claim, side of the segment, change, the check that m
                           "T_1 v_2: the identity sum N_j W_j = D T_e v_i fails"),
     "the denominator D": ("thm3.1", "hi", lambda s: _shift_coefficient(s["combinations"][0][4]["D"]),
                           "T_0 v_4: the identity sum N_j W_j = D T_e v_i fails"),
-    "p altered": ("thm3.2", "hi", lambda s: _shift_coefficient(s["p"], "-33"), "mu(c) is not in (0, 1)"),
+    "p altered": ("thm3.2", "hi", lambda s: _shift_coefficient(s["p"], "-33"), "s mu^L is no eigenvalue of T_w"),
     "p reducible": ("thm3.2", "hi", lambda s: _times_rho_minus_two(s["p"]), "p is not irreducible"),
     "the branch index": ("thm3.2", "hi", lambda s: s.__setitem__("branch", 0), "mu(c) is not in (0, 1)"),
     "the isolating interval of b": ("thm3.2", "hi", lambda s: s["b"].__setitem__("interval", ["0", "1/8"]),
@@ -71,6 +71,8 @@ CORRUPTIONS = {  # name -> (claim, side of the segment, change, the check that m
     "c beyond b": ("thm3.2", "lo", lambda s: s.__setitem__("c", "-1/64"), "c does not lie on the stated side of b"),
     "a support": ("thm3.2", "hi", lambda s: s["combinations"][0][5].__setitem__("support", [0, 0, 1, 2]),
                   "T_0 v_5: support [0, 0, 1, 2] is malformed"),
+    "the product word": ("thm3.2", "hi", lambda s: s.__setitem__("word", [0, 0]), "s mu^L is no eigenvalue of T_w"),
+    "the eigenvalue's sign": ("thm3.1", "hi", lambda s: s.__setitem__("sign", -1), "s mu^L is no eigenvalue of T_w"),
     "a segment dropped": ("thm3.2", None, lambda d: d["ends"].remove(_segment(d, "lo")), None),
 }
 
