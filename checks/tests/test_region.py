@@ -27,8 +27,9 @@ def row() -> tuple:
     transcription = load(ROOT / "checks" / "papers" / "sun_qi2023.toml")
     claim = next(c for c in transcription.claims if c.id == CLAIM)
     scheme = transcription.schemes[claim.scheme]
-    s, free = row_smoothness.row_symbol(scheme, int(claim.options["perturbation"]), int(claim.options["target"]))
     certificate = json.loads((ROOT / "proofs" / "sun_qi2023" / "table2.row3.continuity.json").read_text())
+    s, free = row_smoothness.row_symbol(scheme, int(claim.options["perturbation"]), int(claim.options["target"]),
+                                        certificate)
     return scheme, s, free, certificate
 
 
