@@ -958,5 +958,5 @@ def region_figures(claim: dict[str, Any], cert: dict[str, Any] | None) -> list[F
                rf"$C^0$ to $C^3$ (light to dark blue), where $C^0$ fails (red), undecided (white); black: the "
                rf"algebraic curves $g_w = 0$ of the failing products; dashed: the axis slices.{tail} "
                rf"Drawn from {cert_names([claim.get('certificate')])}.")
-    return [Figure(f"fig:region:{place_name(claim['id'])}", [claim["id"]], figures_region.region_figure(claim, cert),
+    return [Figure(f"fig:region:{claim['paper']}:{place_name(claim['id'])}", [claim["id"]], figures_region.region_figure(claim, cert),
                    caption, f"The certified regions of {T.code(place_name(claim['id']))}")]
