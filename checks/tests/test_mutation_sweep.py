@@ -47,8 +47,6 @@ def test_the_sweep_covers_every_kind_and_reports_survivors(sweep: list[dict]) ->
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="some changed numbers crash a check (e.g. continuity: "
-                   "difference.q.low, a sympy PolynomialError) instead of failing it")
 def test_no_mutant_is_caught_only_by_a_crash(sweep: list[dict]) -> None:
     assert by_kind(sweep, "defect") == {}
 

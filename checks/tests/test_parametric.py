@@ -89,6 +89,20 @@ def test_corrupt_segment_is_rejected(workspace, capsys, name):
     workspace.reject(C + claim, _apply(side, change), check, capsys)
 
 
+OPEN_END_CORRUPTIONS = {  # an end left open must be an end of a refuted cell, on its side
+    "moved": (lambda e: e.__setitem__("b", {"poly": ["1/4", "1"], "interval": ["-1/4", "-1/4"]}),
+              "open end 0: b is not the upper end of a refuted cell"),
+    "other side": (lambda e: e.__setitem__("side", "hi"), "open end 0: b is not the lower end of a refuted cell"),
+    "no reason": (lambda e: e.__setitem__("reason", ""), "open end 0: side must be lo or hi"),
+}
+
+
+@pytest.mark.parametrize("name", sorted(OPEN_END_CORRUPTIONS))
+def test_corrupt_open_end_is_rejected(workspace, capsys, name):
+    change, check = OPEN_END_CORRUPTIONS[name]
+    workspace.reject(C + "thm3.1", lambda d: change(d["open_ends"][0]), check, capsys)
+
+
 def test_a_dropped_segment_leaves_the_end_undecided(workspace):
     """Without its segment an end is undecided again, and the verdict of a statement up to it is open."""
     claim, side, change, _ = CORRUPTIONS["a segment dropped"]

@@ -363,7 +363,21 @@ def verify(scheme: SchemeEntry, certificate: dict) -> dict:
             "the certified union differs from the union of the verified pieces (a piece is missing or altered)")
     facts["ends"] = [parametric.verify_segment(d, entry, scheme.parameter, f"parametric end {i}")
                      for i, entry in enumerate(certificate.get("ends", []))]
+    for i, entry in enumerate(certificate.get("open_ends", [])):
+        verify_open_end(facts, entry, f"open end {i}")
     return facts
+
+
+def verify_open_end(facts: dict, entry: dict, where: str) -> None:
+    """An end left open (``open_ends``: ``b``, ``side``, ``reason``, shown by the report) is an end of a
+    refuted cell, on its side: the lower end of a cell above the certified set (``hi``), the upper end
+    of a cell below it (``lo``)."""
+    require(entry.get("side") in ("lo", "hi") and isinstance(entry.get("reason"), str) and entry["reason"],
+            f"{where}: side must be lo or hi and the reason a non-empty text")
+    b = exact.algebraic(entry["b"])
+    ends = [cell[0 if entry["side"] == "hi" else 1] for cell in facts["refuted"]]
+    require(any(e is not None and not exact.less(b, e) and not exact.less(e, b) and e.poly == b.poly for e in ends),
+            f"{where}: b is not the {'lower' if entry['side'] == 'hi' else 'upper'} end of a refuted cell")
 
 
 def holds_intervals(facts: dict, parts: list[tuple[Fraction, Fraction]]) -> list[tuple[End, End]]:
