@@ -271,7 +271,7 @@ def eigen_figure(paper: str, scheme: str, levels: list[C.Level], cert: dict[str,
                  r"\end{semilogyaxis}"]
     picture = "\n".join(body + [r"\end{tikzpicture}"])
     plural = len(matrices) > 1
-    sets = "; ".join(rf"level {lv.level}: ${C.set_tex(lv.pieces)}$ (\claimref{{{lv.claim}}})"
+    sets = "; ".join(rf"level {lv.level}: ${C.set_tex(lv.pieces)}$ (\claimplace{{{lv.claim}}})"
                      for lv in sorted(levels, key=lambda lv: lv.level))
     caption = (
         rf"Moduli of the eigenvalues of the local subdivision matri{'ces' if plural else 'x'} "
@@ -403,7 +403,7 @@ def jsr_figure(paper: str, scheme: str, items: list[Bounds], name: str,
         rf"\begin{{groupplot}}[jsraxis, group style={{group size=1 by {len(by_level)}, "
         rf"vertical sep=1.0cm}}, xlabel={{${C.param_tex(name)}$}}]",
         *panels, r"\end{groupplot}", r"\end{tikzpicture}"])
-    what = "; ".join(rf"level {b.level}: \claimref{{{b.claim}}}"
+    what = "; ".join(rf"level {b.level}: \claimplace{{{b.claim}}}"
                      for b in sorted(items, key=lambda b: (b.level, b.claim)))
     caption = (
         rf"Certified bounds of the joint spectral radius of the transition matrices of the "
@@ -496,7 +496,7 @@ def limit_rows(scheme: str, ids: list[str], certs: dict[str, dict[str, Any]],
             k, cid = max(proved)
             row["order"], row["claims"] = k, row["claims"] + [cid]
             row["why"] = (rf"$C^{{{k}}}$ there is certified by a JSR upper bound "
-                          rf"(\claimref{{{cid}}})")
+                          rf"(\claimplace{{{cid}}})")
             continue
         for cid in ids:
             if certs[cid].get("kind") != "special_criterion":
@@ -510,7 +510,7 @@ def limit_rows(scheme: str, ids: list[str], certs: dict[str, dict[str, Any]],
                         k += 1
                     row["order"] = k
                     row["why"] = (rf"the highest level at which Step~4 holds there, a necessary "
-                                  rf"condition only (\claimref{{{cid}}})")
+                                  rf"condition only (\claimplace{{{cid}}})")
         if row["order"] is None:
             row["order"], row["why"] = 0, "no smoothness is certified at this value"
         if not row["claims"]:
@@ -588,7 +588,7 @@ def failure_figure(paper: str, claim: dict[str, Any], cert: dict[str, Any],
         r"group style={group size=2 by 1, horizontal sep=1.4cm}]", *panels,
         r"\end{groupplot}", r"\end{tikzpicture}"])
     caption = (rf"The derivative of order {k} of the basic limit function of "
-               rf"{T.code(str(cert.get('scheme')))}, the statement being \claimref{{{claim['id']}}}: "
+               rf"{T.code(str(cert.get('scheme')))}, the statement being \claimplace{{{claim['id']}}}: "
                rf"left, at ${C.param_tex(name)} = {decimal_tex(good)}$, where $C^{{{k}}}$ is "
                rf"certified; right, at ${C.param_tex(name)} = {decimal_tex(bad)}$, inside the printed "
                rf"range but where $C^{{{k}}}$ is certified to fail: the divided differences "
@@ -596,7 +596,7 @@ def failure_figure(paper: str, claim: dict[str, Any], cert: dict[str, Any],
                rf"by iterating the refinement rule (floating point, for drawing only).")
     return Figure(f"fig:fail:{paper}:{place_name(claim['id'])}", [claim["id"]], picture,
                   caption, f"A derivative inside and outside the true range of "
-                  f"{T.code(place_name(claim['id']))}", tables)
+                  rf"\claimplace{{{claim['id']}}}", tables)
 
 
 def slash(v: Fraction) -> str:
@@ -777,7 +777,7 @@ def summary_figure(paper: str, families: list[tuple[str, dict[int, list[Lane]], 
                       for cid, scheme, k, *_ in rows)
     picture = "\n".join([
         r"\begin{tikzpicture}",
-        rf"\begin{{axis}}[overviewaxis, width=0.4\textwidth, height={0.55 * y + 1.4:.2f}cm, "
+        rf"\begin{{axis}}[overviewaxis, width=0.39\textwidth, height={0.55 * y + 1.4:.2f}cm, "
         rf"xmin=0, xmax=1, ymin=0.4, ymax={y + 0.6}, y dir=reverse, ytick={{{ticks}}}, "
         rf"yticklabels={{{labels}}}, ylabel={{}}, yticklabel style={{font=\small}}, "
         rf"xtick={{0,0.5,1}}, xticklabels={{lower end,middle,upper end}}, "
@@ -954,9 +954,13 @@ def region_figures(claim: dict[str, Any], cert: dict[str, Any] | None) -> list[F
     tail = ("" if best is None else
             rf" The circle marks the smoothest member found, $({best['point'][0]}, {best['point'][1]})$, "
             rf"$C^{{{best['class']}}}$ with H\"older exponent in $[{best['holder_lower']}, {best['holder_upper']}]$.")
-    caption = (rf"The plane of ${C.param_tex(p)}, {C.param_tex(q)}$ of \claimref{{{claim['id']}}}: cells certified "
-               rf"$C^0$ to $C^3$ (light to dark blue), where $C^0$ fails (red), undecided (white); black: the "
-               rf"algebraic curves $g_w = 0$ of the failing products; dashed: the axis slices.{tail} "
+    picture = figures_region.region_figure(claim, cert)
+    curves = (r"; black: the algebraic curves $g_w = 0$ of the failing products, where they cross "
+              r"the undecided cells" if r"\fill[black]" in picture else "")
+    caption = (rf"The plane of ${C.param_tex(p)}, {C.param_tex(q)}$ of \claimplace{{{claim['id']}}} "
+               rf"(the ticks are the ends of the certified box): cells certified "
+               rf"$C^0$ to $C^3$ (light to dark blue), where $C^0$ fails (red), undecided "
+               rf"(white){curves}; dashed: the axis slices.{tail} "
                rf"Drawn from {cert_names([claim.get('certificate')])}.")
-    return [Figure(f"fig:region:{claim['paper']}:{place_name(claim['id'])}", [claim["id"]], figures_region.region_figure(claim, cert),
-                   caption, f"The certified regions of {T.code(place_name(claim['id']))}")]
+    return [Figure(f"fig:region:{claim['paper']}:{place_name(claim['id'])}", [claim["id"]], picture,
+                   caption, rf"The certified regions of \claimplace{{{claim['id']}}}")]

@@ -123,9 +123,13 @@ def region_figure(entry: dict, certificate: dict) -> str:
         x, y = (float(Fraction(v)) for v in best["point"])
         lines.append(rf"\draw[thick] {pt(x, y)} circle (2pt) node[above right] {{\scriptsize smoothest}};")
     p, q = cert["parameters"]
-    lines += [rf"\draw {pt(x0, y0)} rectangle {pt(x1, y1)};",
-              rf"\node[below] at {pt((x0 + x1) / 2, y0)} {{${_tex(p)}$ in [{x0:g}, {x1:g}]}};",
-              rf"\node[left, rotate=90, anchor=south] at {pt(x0, (y0 + y1) / 2)} {{${_tex(q)}$ in [{y0:g}, {y1:g}]}};",
+    lines.append(rf"\draw {pt(x0, y0)} rectangle {pt(x1, y1)};")
+    for x in [x0, x1] + ([0.0] if x0 < 0 < x1 else []):  # ticks at the box's ends and at 0
+        lines.append(rf"\draw {pt(x, y0)} -- ++(0,-3pt) node[below, font=\footnotesize] {{${x:g}$}};")
+    for y in [y0, y1] + ([0.0] if y0 < 0 < y1 else []):
+        lines.append(rf"\draw {pt(x0, y)} -- ++(-3pt,0) node[left, font=\footnotesize] {{${y:g}$}};")
+    lines += [rf"\node[below=11pt] at {pt((x0 + x1) / 2, y0)} {{${_tex(p)}$}};",
+              rf"\node[rotate=90, anchor=south] at ({-1.1:.2f},{(y1 - y0) * sy / 2:.2f}) {{${_tex(q)}$}};",
               r"\end{tikzpicture}"]
     return "\n".join(lines) + "\n"
 

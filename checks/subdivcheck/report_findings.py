@@ -18,7 +18,7 @@ from typing import Any
 from . import report_certs as C
 from . import report_exact as E
 from . import report_tex as T
-from .report_tables import anchor, natural, place
+from .report_tables import anchor, location_head, natural, place
 from .report_values import matrix_anchor, printed_tex, shown
 
 SEVERITIES = ("result", "misprint", "artefact", "unclassified")
@@ -71,11 +71,6 @@ def conclusion(note: str | None) -> str:
     without the detail after a colon when that clause is long."""
     clause = re.split(r";\s|\.\s+(?=[A-Z])", " ".join((note or "").split()), maxsplit=1)[0]
     return clause.split(": ")[0] if len(clause) > 100 else clause
-
-
-def location_head(claim: dict[str, Any]) -> str:
-    """The location up to its first comma-free qualifier: "Theorem 3, item 2"."""
-    return claim["location"].split(";")[0].split(" (")[0]
 
 
 # ------------------------------------------------------------------ key findings

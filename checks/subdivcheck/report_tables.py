@@ -30,6 +30,11 @@ def place(claim_id: str) -> str:
     return claim_id.split(":", 1)[1] if ":" in claim_id else claim_id
 
 
+def location_head(claim: dict[str, Any]) -> str:
+    """The location up to its first comma-free qualifier: "Theorem 3, item 2"."""
+    return claim["location"].split(";")[0].split(" (")[0]
+
+
 def natural(s: str) -> list[Any]:
     """Sort key: numbers inside the id by value (thm3.10 after thm3.9)."""
     return [(0, int(p), "") if p.isdigit() else (1, 0, p) for p in re.split(r"(\d+)", s) if p]
@@ -275,11 +280,11 @@ def paper_tex(paper: dict[str, Any], claims: list[dict[str, Any]], certs: dict[s
 # ------------------------------------------------------------------ macros for prose
 
 def macros_tex(data: dict[str, Any], certs: dict[str, dict]) -> str:
-    r"""``\claimdefine{id}{verdict}{anchor}{derived}`` for every claim, read by \claimref,
-    \claimverdict and \claimvalue in hand-written prose."""
+    r"""``\claimdefine{id}{verdict}{anchor}{derived}{place}`` for every claim, read by \claimref,
+    \claimplace (the place as a link, for captions), \claimverdict and \claimvalue."""
     out = []
     for c in data["claims"]:
         cert = certs.get(c["id"])
         out.append(rf"\claimdefine{{{c['id']}}}{{{c['verdict']}}}{{{anchor(c['id'])}}}"
-                   rf"{{{shown(c, 'derived', cert)}}}")
+                   rf"{{{shown(c, 'derived', cert)}}}{{{T.text(location_head(c))}}}")
     return "\n".join(out) + "\n"

@@ -103,9 +103,39 @@ def _first_formula(s: str) -> tuple[int, int, str] | None:
     return m.start(), close + 1, math_
 
 
+ROOT_PROSE = re.compile(r"(-?\d+\.\d+) \(root of ([^()]+)\)|\(root of ([^()]+?) near (-?\d+\.\d+)\.*\)"
+                        r"|\(minimal polynomial ([^,()]+), in \[(-?\d+(?:/\d+)?), (-?\d+(?:/\d+)?)\]\)")
+
+
+def _root_prose(s: str) -> tuple[int, int, str] | None:
+    """The first algebraic number of the checker's prose ("0.19272925 (root of 32*theta**3 +
+    4*theta - 1)", "(root of x**3 - 2 near 1.2599)", "(minimal polynomial p, in [l, u])"):
+    (start, end, math "the real root
+    approx 0.1927293 of 32 theta^3 + 4 theta - 1"), or None."""
+    for m in ROOT_PROSE.finditer(s):
+        decimal, poly = (m[1], m[2]) if m[1] else (m[4], m[3]) if m[3] else (None, m[5])
+        node = parse_expr(poly)
+        coeffs = coefficients(node) if node is not None else None
+        if not coeffs or len(coeffs) < 2:
+            continue
+        if decimal is None:  # "(minimal polynomial p, in [lo, hi])": the value of that root
+            lo, hi = Fraction(m[6]), Fraction(m[7])
+            return m.start(), m.end(), "(" + algebraic(coeffs, lo, hi, var=name_tex(
+                next(iter(symbols(node)), "x")) or "x") + ")"
+        var = next(iter(symbols(node)), "x")
+        return m.start(), m.end(), (rf"\text{{the real root }}\approx {decimal}"
+                                    rf"\text{{ of }}\allowbreak {poly_tex(coeffs, name_tex(var) or var)}")
+    return None
+
+
 def text(s: str) -> str:
     """Plain text as LaTeX: specials escaped, Greek names, simple scripts (``x^2``, ``x**2``,
-    ``z^{j/2}``, ``m_(ai+l)``, ``A0`` as A_0), sums and ``ceil``, ``sqrt``, ``log_2`` set in math."""
+    ``z^{j/2}``, ``m_(ai+l)``, ``A0`` as A_0), sums and ``ceil``, ``sqrt``, ``log_2`` set in math;
+    the checker's algebraic numbers as "the real root approx x of p"."""
+    root = _root_prose(s)
+    if root:
+        start, end, tex_ = root
+        return spaced(s[:start]) + rf"\({tex_}\)" + spaced(s[end:])
     s = re.sub(r"\s+", " ", re.sub(r"(?<=[\w)])\*\*(?=[\w(-])", "^", s)).strip()
     for ascii_form, spelled in SPELLING.items():
         s = s.replace(ascii_form, spelled)
@@ -164,8 +194,9 @@ def _text(s: str) -> str:
 
 
 def scheme_words(s: str) -> str:
-    """A scheme's identifier in prose as words: "four_point" -> "the four-point scheme"."""
-    return re.sub(r"\b([a-z]+)_point((?:_[a-z0-9]+)*)\b",
+    """A scheme's identifier in prose as words: "four_point" -> "the four-point scheme" (not
+    inside a claim id such as huang2006:sec4.six_point)."""
+    return re.sub(r"(?<![.:])\b([a-z]+)_point((?:_[a-z0-9]+)*)\b",
                   lambda m: f"the {m[1]}-point{m[2].replace('_', ' ')} scheme", s)
 
 

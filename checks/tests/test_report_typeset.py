@@ -142,6 +142,20 @@ def test_checker_prose_in_words_and_formulas() -> None:
     assert T.text("a^-k") == r"\(a^{-k}\)"
 
 
+def test_scheme_words_leave_claim_ids_alone() -> None:
+    assert T.scheme_words("four_point (huang2006:sec4.six_point)") == \
+        "the four-point scheme (huang2006:sec4.six_point)"
+
+
+def test_checker_algebraic_numbers_in_prose_are_typeset_as_roots() -> None:
+    tex = T.text("on (0, 0.19272925 (root of 32*theta**3 + 4*theta - 1)) U (2, oo)")
+    assert tex == (r"on (0, \(\text{the real root }\approx 0.19272925\text{ of }\allowbreak "
+                   r"32\theta^{3} + 4\theta - 1\)) \(\cup\) (2, \(\infty\))")
+    assert "root of" not in T.text("(root of alpha3**2 - 2 near 1.4142136...)")
+    tex = T.text("the end (minimal polynomial x**2 - 2, in [1, 2]) is a root")
+    assert "minimal polynomial" not in tex and r"\sqrt{2}" in tex  # a quadratic's closed form
+
+
 def test_remark1_not_in_error_names_the_window() -> None:
     claim = {"id": "p:remark1", "kind": "romani", "derived_tex": None,
              "derived": [{"polynomial": {"var": "z", "coeffs": ["0", "0", "1"]}}, False]}
