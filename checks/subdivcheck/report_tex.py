@@ -309,6 +309,7 @@ MATH_TOKEN = re.compile(r"\\[A-Za-z]+|\\[{}|,;:! ]|\\.|[{}^_]|\s+|.", re.S)
 CJK = re.compile(r"[\u2E80-\u9FFF\uF900-\uFAFF\uFE30-\uFE4F\uFF00-\uFFEF]+")
 PROSE = re.compile(r"(?<![\\A-Za-z])[A-Za-z]{2,}\s+[a-z]{2,}(?![A-Za-z])")
 WORD = re.compile(r"(?<![\\A-Za-z])[A-Za-z]{3,}(?![A-Za-z])")
+GREEK_WORD = re.compile(r"(?<![\\A-Za-z])(%s)(\d*)(?![A-Za-z\d])" % "|".join(GREEK))
 
 
 def checked_math(s: str) -> str | None:
@@ -419,7 +420,9 @@ def checked_math(s: str) -> str | None:
         i += 1
     if len(stack) != 1 or stack[0][0] != 0:
         return None
-    return WORD.sub(lambda m: r"\mathrm{%s}" % m.group(0), "".join(out).strip())
+    joined = GREEK_WORD.sub(lambda m: "\\" + m[1] + (f"_{{{m[2]}}}" if m[2] else "") + " ",
+                            "".join(out).strip())  # a transcribed alpha2 is the paper's alpha_2
+    return WORD.sub(lambda m: r"\mathrm{%s}" % m.group(0), joined)
 
 
 def depth_ok(s: str) -> bool:

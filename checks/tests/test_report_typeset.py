@@ -196,3 +196,8 @@ def test_the_checkers_prose_sets_its_formulas_in_math() -> None:
     assert T.text("prod_(i<=k) x") == r"\(\prod_{i\le k}\) x"
     assert T.text("Hoelder exponent -log_2 JSR") == r"Hölder exponent -\(\log_{2}\) JSR"
     assert T.text("see sec2.2.dyn_c1") == r"see sec2.2.dyn\_c1"  # identifiers stay text
+
+
+def test_a_transcribed_greek_name_with_an_index_is_typeset_as_greek() -> None:
+    tex = T.printed("再生数为 3 时的扰动参数取值和生成函数; alpha2, alpha3 为任意值")
+    assert "mathrm" not in tex and r"\alpha_{2}" in tex and r"\alpha_{3}" in tex
