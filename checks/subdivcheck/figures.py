@@ -23,6 +23,7 @@ rigorous enclosures (python-flint) whose midpoints are drawn, limit functions ar
 from __future__ import annotations
 
 import math
+import re
 from dataclasses import dataclass, field
 from fractions import Fraction
 from typing import Any
@@ -299,6 +300,7 @@ class Bounds:
     words: list[tuple[list[int], C.Bivariate]]  # product, its characteristic polynomial
     refuted: list[tuple[float | None, float | None]]  # open cells where rho(T_w) >= 1
     published: str | None
+    place: str  # the claim's place in its paper, as LaTeX text ("Theorem 3, item 2")
 
 
 def bounds(claim: dict[str, Any], cert: dict[str, Any]) -> Bounds:
@@ -311,7 +313,7 @@ def bounds(claim: dict[str, Any], cert: dict[str, Any]) -> Bounds:
     if not pieces and not words:
         raise ValueError("no pieces and no refutations")
     return Bounds(claim["id"], claim.get("certificate"), int(cert["level"]), sorted(pieces),
-                  words, refuted, claim.get("published"))
+                  words, refuted, claim.get("published"), short_place(claim))
 
 
 def merged(intervals: list[tuple[float, float]]) -> list[tuple[float, float]]:
@@ -382,7 +384,7 @@ def jsr_figure(paper: str, scheme: str, items: list[Bounds], name: str,
                     continue
                 body.append(bar("published", *cut, rel, xmin, xmax))
                 body.append(rf"\node[bar label] at ({{axis cs:{num(min(cut[1], xmax))},0}}"
-                            rf" |- {{rel axis cs:0,{rel}}}) {{{T.code(b.claim.split(':')[-1])}}};")
+                            rf" |- {{rel axis cs:0,{rel}}}) {{{b.place}}};")
         for v in specials:
             if xmin < v < xmax:
                 body.append(vline("special", float(v), num(ymin), num(ymax)))
@@ -542,19 +544,21 @@ def round_inside(lo: float, hi: float) -> Fraction:
 
 def failure_values(claim: dict[str, Any], cert: dict[str, Any]) -> tuple[Fraction, Fraction] | None:
     """For a refuted continuity claim: a parameter inside the printed range where ``C^k`` is
-    certified to fail, and one where ``C^k`` is certified (both short decimals)."""
+    certified to fail (in the widest such cell), and one where ``C^k`` is certified (both short
+    decimals)."""
     b = bounds(claim, cert)
     printed = C.published_bounds(claim.get("published")) or []
-    bad = None
+    overlaps = []  # the refuted cells' parts inside the printed range; the widest is drawn
     for p0, p1 in printed:
         for r0, r1 in b.refuted:
             lo = max(x for x in (p0, r0, -math.inf) if x is not None)
             hi = min(x for x in (p1, r1, math.inf) if x is not None)
             if lo < hi and math.isfinite(lo) and math.isfinite(hi):
-                bad = bad or round_inside(lo, hi)
+                overlaps.append((hi - lo, lo, hi))
     pieces = merged([(p[0], p[1]) for p in b.pieces])
-    if bad is None or not pieces:
+    if not overlaps or not pieces:
         return None
+    bad = round_inside(*max(overlaps)[1:])
     lo, hi = max(pieces, key=lambda p: p[1] - p[0])
     return bad, round_inside(lo, hi)
 
@@ -615,6 +619,12 @@ def decimal_tex(v: Fraction) -> str:
     return f"{float(v):.{places}f}"
 
 
+def short_place(claim: dict[str, Any]) -> str:
+    """The claim's place as a short in-plot label: "Theorem 3, item 2"; a cited statement as
+    its section and reference, "Section 2.2 [8]" (the caption links the full place)."""
+    return T.text(re.sub(r", citing [^\[]*(\[\d+\])", r" \1", T.location_head(claim)))
+
+
 def place_name(claim_id: str) -> str:
     return claim_id.split(":", 1)[-1]
 
@@ -641,7 +651,7 @@ def family_rows(ids: list[str], certs: dict[str, dict[str, Any]],
             continue
         k = int(cert["level"])
         lanes = rows.setdefault(k, [])
-        lanes.insert(0, Lane("published", T.code(cid.split(":")[-1]),
+        lanes.insert(0, Lane("published", short_place(claims[cid]),
                              C.published_bounds(claims[cid].get("published")) or [], cid))
     for cid in ids:
         cert = certs[cid]
@@ -718,19 +728,20 @@ OVERVIEW_LEGEND = (r"\textcolor{black}{$\vdash\!\dashv$} printed range \quad "
 
 def overview_figure(paper: str, scheme: str, rows: dict[int, list[Lane]], name: str,
                     specials: list[Fraction], certificates: list[str | None]) -> Figure:
-    axis, _ = overview_axis(rows, name, specials, T.code(scheme))
+    words = T.scheme_words(scheme)  # "the six-point scheme"
+    axis, _ = overview_axis(rows, name, specials, T.text(words[0].upper() + words[1:]))
     certificates = [p for p in certificates if p and ("criterion" in p or p.count(".") <= 2)]
     picture = "\n".join([r"\begin{tikzpicture}", axis,
                           rf"\node[legend below] at (current axis.below south) "
                           rf"{{{OVERVIEW_LEGEND}}};", r"\end{tikzpicture}"])
-    caption = (rf"Overview of {T.code(scheme)}: for each level $k$ (one band), the range each "
+    caption = (rf"Overview of {T.text(words)}: for each level $k$ (one band), the range each "
                rf"continuity statement prints (labelled with its place), the exact set where "
                rf"Huang's criterion holds, where $C^k$ is certified (JSR below 1) and where "
                rf"it is certified not to hold ($\rho(T_w) > 1$), on one axis of "
                rf"${C.param_tex(name)}$. Certificates: {cert_names(certificates)}.")
     placed = sorted(ln.claim for lanes in rows.values() for ln in lanes if ln.claim)
     return Figure(f"fig:overview:{paper}:{scheme}", placed, picture, caption,
-                  f"Overview of {T.code(scheme)}", {})
+                  f"Overview of {T.text(words)}", {})
 
 
 SUMMARY_LEGEND = (r"\textcolor{lvl1!75}{\rule[-0.2ex]{1.4em}{1.4ex}} certified $C^k$ \quad "

@@ -18,7 +18,8 @@ from typing import Any
 from . import report_certs as C
 from . import report_exact as E
 from . import report_tex as T
-from .report_tables import anchor, location_head, natural, place
+from .report_tables import anchor, natural, place
+from .report_tex import location_head
 from .report_values import matrix_anchor, printed_tex, shown
 
 SEVERITIES = ("result", "misprint", "artefact", "unclassified")
@@ -320,8 +321,9 @@ def exact_sets_tex(data: dict[str, Any], certs: dict[str, dict],
     for (paper, scheme), lines in families.items():
         label = f"fig:overview:{paper}:{scheme}"
         figure = rf", Figure~\ref{{{label}}}" if label in figures else ""
-        rows += [rf"\multicolumn{{6}}{{@{{}}l}}{{\emph{{{T.text((scheme or paper).replace('_', ' '))} "
-                 rf"scheme}}{figure}}} \\*",
+        words = T.scheme_words(scheme or paper)  # "the four-point ternary scheme"
+        words = words[4:] if words.startswith("the ") else words.replace("_", " ") + " scheme"
+        rows += [rf"\multicolumn{{6}}{{@{{}}l}}{{\emph{{{T.text(words)}}}{figure}}} \\*",
                  *lines, r"\addlinespace"]
     head = (r"\toprule Statement & Printed & Huang's criterion & Fails (exact) & Certified & "
             r"Verdict \\ \midrule")

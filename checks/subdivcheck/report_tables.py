@@ -30,11 +30,6 @@ def place(claim_id: str) -> str:
     return claim_id.split(":", 1)[1] if ":" in claim_id else claim_id
 
 
-def location_head(claim: dict[str, Any]) -> str:
-    """The location up to its first comma-free qualifier: "Theorem 3, item 2"."""
-    return claim["location"].split(";")[0].split(" (")[0]
-
-
 def natural(s: str) -> list[Any]:
     """Sort key: numbers inside the id by value (thm3.10 after thm3.9)."""
     return [(0, int(p), "") if p.isdigit() else (1, 0, p) for p in re.split(r"(\d+)", s) if p]
@@ -286,5 +281,5 @@ def macros_tex(data: dict[str, Any], certs: dict[str, dict]) -> str:
     for c in data["claims"]:
         cert = certs.get(c["id"])
         out.append(rf"\claimdefine{{{c['id']}}}{{{c['verdict']}}}{{{anchor(c['id'])}}}"
-                   rf"{{{shown(c, 'derived', cert)}}}{{{T.text(location_head(c))}}}")
+                   rf"{{{shown(c, 'derived', cert)}}}{{{T.text(T.location_head(c))}}}")
     return "\n".join(out) + "\n"

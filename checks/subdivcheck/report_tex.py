@@ -193,6 +193,11 @@ def _text(s: str) -> str:
     return TEXT_TOKEN.sub(token, s)
 
 
+def location_head(claim: dict[str, Any]) -> str:
+    """The location up to its first comma-free qualifier: "Theorem 3, item 2"."""
+    return claim["location"].split(";")[0].split(" (")[0]
+
+
 def scheme_words(s: str) -> str:
     """A scheme's identifier in prose as words: "four_point" -> "the four-point scheme" (not
     inside a claim id such as huang2006:sec4.six_point)."""
