@@ -329,7 +329,7 @@ def exact_sets_tex(data: dict[str, Any], certs: dict[str, dict],
             r"Verdict \\ \midrule")
     return "\n".join([
         r"{\footnotesize\setlength{\tabcolsep}{3pt}",
-        r"\begin{longtable}{@{}P{2.0cm}P{2.9cm}P{2.7cm}P{3.8cm}P{2.9cm}l@{}}",
+        r"\begin{longtable}{@{}P{2.0cm}P{2.3cm}P{2.3cm}P{3.6cm}P{4.1cm}l@{}}",
         r"\caption{Exact smoothness sets of the continuity statements, by scheme family: the "
         r"printed range, the exact set where Huang's criterion (Step 4) holds, where the scheme "
         r"is certified not to be $C^k$ (exact ends), and where $C^k$ is certified (ends rounded "
