@@ -214,12 +214,14 @@ def short_decimal(end: End, up: bool) -> str:
     return end.tex
 
 
-def compact_tex(spans: list[Span]) -> str:
-    """A union for one line: rounded-inwards decimals for long rational ends."""
+def compact_tex(spans: list[Span], outward: bool = False) -> str:
+    """A union for one line: decimals for long rational ends, rounded inwards (a certified set:
+    the shown one lies inside), or ``outward`` (an undecided gap: the shown one covers it, and
+    meets the inward-rounded certified piece beside it instead of crossing the gap's other end)."""
     parts = []
     for s in spans:
-        lo = r"-\infty" if s.lo is None else short_decimal(s.lo, True)
-        hi = r"\infty" if s.hi is None else short_decimal(s.hi, False)
+        lo = r"-\infty" if s.lo is None else short_decimal(s.lo, not outward)
+        hi = r"\infty" if s.hi is None else short_decimal(s.hi, outward)
         parts.append(("[" if s.lo and s.lo.closed else "(") + lo + ", " + hi
                      + ("]" if s.hi and s.hi.closed else ")"))
     return r" \cup ".join(parts) if parts else r"\emptyset"
@@ -237,7 +239,7 @@ def sets_text(sets: ExactSets) -> str:
     if sets.holds:
         out.append(rf"$C^{{{k}}}$ certified on ${compact_tex(sets.holds)}$")
     if sets.undecided:
-        out.append(rf"undecided on ${compact_tex(sets.undecided)}$")
+        out.append(rf"undecided on ${compact_tex(sets.undecided, outward=True)}$")
     return "; ".join(out)
 
 

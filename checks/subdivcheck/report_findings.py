@@ -312,7 +312,8 @@ def exact_sets_tex(data: dict[str, Any], certs: dict[str, dict],
             shown(c, "published", certs.get(c["id"])), criterion_tex(c, certs),
             rf"${var} \in {E.union_tex(sets.fails)}$" if sets.fails else "---",
             (rf"${E.compact_tex(sets.holds)}$" if sets.holds else "---")
-            + (rf"; undecided on ${E.compact_tex(sets.undecided)}$" if sets.undecided else "")
+            + (rf"; undecided on ${E.compact_tex(sets.undecided, outward=True)}$"
+               if sets.undecided else "")
             + ("; ends: " + E.ends_tex(certs.get(c["id"])) if E.ends_tex(certs.get(c["id"])) else ""),
             rf"\verdict{{{c['verdict']}}}"]) + r" \\")
     if not families:

@@ -201,3 +201,13 @@ def test_the_checkers_prose_sets_its_formulas_in_math() -> None:
 def test_a_transcribed_greek_name_with_an_index_is_typeset_as_greek() -> None:
     tex = T.printed("再生数为 3 时的扰动参数取值和生成函数; alpha2, alpha3 为任意值")
     assert "mathrm" not in tex and r"\alpha_{2}" in tex and r"\alpha_{3}" in tex
+
+
+def test_an_undecided_gap_is_rounded_outwards_so_its_ends_stay_ordered() -> None:
+    from subdivcheck import report_exact as E
+    root = E.End(r"\text{the real root}\approx -1.985667", -1.985667331, False)
+    rational = E.End(r"-\frac{1040867}{524288}", -1040867 / 524288, False)  # -1.985296...
+    gap = E.compact_tex([E.Span(root, rational)], outward=True)
+    assert gap.endswith(", -1.985)")  # not -1.986, which would lie left of the root
+    assert E.compact_tex([E.Span(E.End(rational.tex, rational.value, True), None)]) == \
+        r"[-1.985, \infty)"  # a certified piece: rounded inwards, meeting the gap
