@@ -140,6 +140,7 @@ def text(s: str) -> str:
     for ascii_form, spelled in SPELLING.items():
         s = s.replace(ascii_form, spelled)
     s = re.sub(r"(?<![A-Za-z])oo(?![A-Za-z])", "\u221e", s)  # sympy's infinity
+    s = re.sub(r"(?:(?<=^)|(?<=[\s(\[,=]))-(?=[\d\u221e])", "\u2212", s)  # a negative number, -9 and -oo: a minus sign
     s = s.replace("<=", "\u2264").replace(">=", "\u2265").replace(" -> ", " \u2192 ")
     s = re.sub(r"(?<=[\w)])\*(?=[A-Za-z(])", " ", s)  # 32*theta^3, j*z: implicit product
     s = re.sub(r"\b(\d+) ([a-z]+)\(s\)", lambda m: m[1] + " " + m[2] + ("" if m[1] == "1" else "s"),

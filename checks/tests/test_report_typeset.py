@@ -190,9 +190,9 @@ def test_the_checkers_prose_sets_its_formulas_in_math() -> None:
     sums of the checker's notes come out as mathematics, never as raw ASCII."""
     assert T.text("a m_i^(k) = m_(i-a+1)^(k+1)") == r"a \(m_{i}^{(k)}\) = \(m_{i-a+1}^{(k+1)}\)"
     assert T.text("a^(5)(1) and z^(a-1)") == r"\(a^{(5)}\)(1) and \(z^{a-1}\)"
-    assert T.text("-6 A0 M2") == r"-6 \(A_{0}\) \(M_{2}\)"
+    assert T.text("-6 A0 M2") == r"\(-\)6 \(A_{0}\) \(M_{2}\)"  # a minus sign, not a hyphen
     assert T.text("N = ceil(w/(a-1))") == r"N = \(\lceil w/(a-1)\rceil\)"
-    assert T.text("(-3 + sqrt(21))/128") == r"(-3 + \(\sqrt{21}\))/128"
+    assert T.text("(-3 + sqrt(21))/128") == r"(\(-\)3 + \(\sqrt{21}\))/128"
     assert T.text("prod_(i<=k) x") == r"\(\prod_{i\le k}\) x"
     assert T.text("Hoelder exponent -log_2 JSR") == r"Hölder exponent -\(\log_{2}\) JSR"
     assert T.text("see sec2.2.dyn_c1") == r"see sec2.2.dyn\_c1"  # identifiers stay text
