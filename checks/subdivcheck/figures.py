@@ -23,6 +23,7 @@ rigorous enclosures (python-flint) whose midpoints are drawn, limit functions ar
 from __future__ import annotations
 
 import math
+import re
 from dataclasses import dataclass, field
 from fractions import Fraction
 from typing import Any
@@ -271,7 +272,7 @@ def eigen_figure(paper: str, scheme: str, levels: list[C.Level], cert: dict[str,
                  r"\end{semilogyaxis}"]
     picture = "\n".join(body + [r"\end{tikzpicture}"])
     plural = len(matrices) > 1
-    sets = "; ".join(rf"level {lv.level}: ${C.set_tex(lv.pieces)}$ (\claimref{{{lv.claim}}})"
+    sets = "; ".join(rf"level {lv.level}: ${C.set_tex(lv.pieces)}$ (\claimplace{{{lv.claim}}})"
                      for lv in sorted(levels, key=lambda lv: lv.level))
     caption = (
         rf"Moduli of the eigenvalues of the local subdivision matri{'ces' if plural else 'x'} "
@@ -299,6 +300,7 @@ class Bounds:
     words: list[tuple[list[int], C.Bivariate]]  # product, its characteristic polynomial
     refuted: list[tuple[float | None, float | None]]  # open cells where rho(T_w) >= 1
     published: str | None
+    place: str  # the claim's place in its paper, as LaTeX text ("Theorem 3, item 2")
 
 
 def bounds(claim: dict[str, Any], cert: dict[str, Any]) -> Bounds:
@@ -311,7 +313,7 @@ def bounds(claim: dict[str, Any], cert: dict[str, Any]) -> Bounds:
     if not pieces and not words:
         raise ValueError("no pieces and no refutations")
     return Bounds(claim["id"], claim.get("certificate"), int(cert["level"]), sorted(pieces),
-                  words, refuted, claim.get("published"))
+                  words, refuted, claim.get("published"), short_place(claim))
 
 
 def merged(intervals: list[tuple[float, float]]) -> list[tuple[float, float]]:
@@ -382,7 +384,7 @@ def jsr_figure(paper: str, scheme: str, items: list[Bounds], name: str,
                     continue
                 body.append(bar("published", *cut, rel, xmin, xmax))
                 body.append(rf"\node[bar label] at ({{axis cs:{num(min(cut[1], xmax))},0}}"
-                            rf" |- {{rel axis cs:0,{rel}}}) {{{T.code(b.claim.split(':')[-1])}}};")
+                            rf" |- {{rel axis cs:0,{rel}}}) {{{b.place}}};")
         for v in specials:
             if xmin < v < xmax:
                 body.append(vline("special", float(v), num(ymin), num(ymax)))
@@ -403,7 +405,7 @@ def jsr_figure(paper: str, scheme: str, items: list[Bounds], name: str,
         rf"\begin{{groupplot}}[jsraxis, group style={{group size=1 by {len(by_level)}, "
         rf"vertical sep=1.0cm}}, xlabel={{${C.param_tex(name)}$}}]",
         *panels, r"\end{groupplot}", r"\end{tikzpicture}"])
-    what = "; ".join(rf"level {b.level}: \claimref{{{b.claim}}}"
+    what = "; ".join(rf"level {b.level}: \claimplace{{{b.claim}}}"
                      for b in sorted(items, key=lambda b: (b.level, b.claim)))
     caption = (
         rf"Certified bounds of the joint spectral radius of the transition matrices of the "
@@ -496,7 +498,7 @@ def limit_rows(scheme: str, ids: list[str], certs: dict[str, dict[str, Any]],
             k, cid = max(proved)
             row["order"], row["claims"] = k, row["claims"] + [cid]
             row["why"] = (rf"$C^{{{k}}}$ there is certified by a JSR upper bound "
-                          rf"(\claimref{{{cid}}})")
+                          rf"(\claimplace{{{cid}}})")
             continue
         for cid in ids:
             if certs[cid].get("kind") != "special_criterion":
@@ -510,7 +512,7 @@ def limit_rows(scheme: str, ids: list[str], certs: dict[str, dict[str, Any]],
                         k += 1
                     row["order"] = k
                     row["why"] = (rf"the highest level at which Step~4 holds there, a necessary "
-                                  rf"condition only (\claimref{{{cid}}})")
+                                  rf"condition only (\claimplace{{{cid}}})")
         if row["order"] is None:
             row["order"], row["why"] = 0, "no smoothness is certified at this value"
         if not row["claims"]:
@@ -542,19 +544,21 @@ def round_inside(lo: float, hi: float) -> Fraction:
 
 def failure_values(claim: dict[str, Any], cert: dict[str, Any]) -> tuple[Fraction, Fraction] | None:
     """For a refuted continuity claim: a parameter inside the printed range where ``C^k`` is
-    certified to fail, and one where ``C^k`` is certified (both short decimals)."""
+    certified to fail (in the widest such cell), and one where ``C^k`` is certified (both short
+    decimals)."""
     b = bounds(claim, cert)
     printed = C.published_bounds(claim.get("published")) or []
-    bad = None
+    overlaps = []  # the refuted cells' parts inside the printed range; the widest is drawn
     for p0, p1 in printed:
         for r0, r1 in b.refuted:
             lo = max(x for x in (p0, r0, -math.inf) if x is not None)
             hi = min(x for x in (p1, r1, math.inf) if x is not None)
             if lo < hi and math.isfinite(lo) and math.isfinite(hi):
-                bad = bad or round_inside(lo, hi)
+                overlaps.append((hi - lo, lo, hi))
     pieces = merged([(p[0], p[1]) for p in b.pieces])
-    if bad is None or not pieces:
+    if not overlaps or not pieces:
         return None
+    bad = round_inside(*max(overlaps)[1:])
     lo, hi = max(pieces, key=lambda p: p[1] - p[0])
     return bad, round_inside(lo, hi)
 
@@ -588,7 +592,7 @@ def failure_figure(paper: str, claim: dict[str, Any], cert: dict[str, Any],
         r"group style={group size=2 by 1, horizontal sep=1.4cm}]", *panels,
         r"\end{groupplot}", r"\end{tikzpicture}"])
     caption = (rf"The derivative of order {k} of the basic limit function of "
-               rf"{T.code(str(cert.get('scheme')))}, the statement being \claimref{{{claim['id']}}}: "
+               rf"{T.code(str(cert.get('scheme')))}, the statement being \claimplace{{{claim['id']}}}: "
                rf"left, at ${C.param_tex(name)} = {decimal_tex(good)}$, where $C^{{{k}}}$ is "
                rf"certified; right, at ${C.param_tex(name)} = {decimal_tex(bad)}$, inside the printed "
                rf"range but where $C^{{{k}}}$ is certified to fail: the divided differences "
@@ -596,7 +600,7 @@ def failure_figure(paper: str, claim: dict[str, Any], cert: dict[str, Any],
                rf"by iterating the refinement rule (floating point, for drawing only).")
     return Figure(f"fig:fail:{paper}:{place_name(claim['id'])}", [claim["id"]], picture,
                   caption, f"A derivative inside and outside the true range of "
-                  f"{T.code(place_name(claim['id']))}", tables)
+                  rf"\claimplace{{{claim['id']}}}", tables)
 
 
 def slash(v: Fraction) -> str:
@@ -613,6 +617,12 @@ def decimal_tex(v: Fraction) -> str:
         return slash(v)
     places = next(p for p in range(1, 40) if 10 ** p % v.denominator == 0)
     return f"{float(v):.{places}f}"
+
+
+def short_place(claim: dict[str, Any]) -> str:
+    """The claim's place as a short in-plot label: "Theorem 3, item 2"; a cited statement as
+    its section and reference, "Section 2.2 [8]" (the caption links the full place)."""
+    return T.text(re.sub(r", citing [^\[]*(\[\d+\])", r" \1", T.location_head(claim)))
 
 
 def place_name(claim_id: str) -> str:
@@ -641,7 +651,7 @@ def family_rows(ids: list[str], certs: dict[str, dict[str, Any]],
             continue
         k = int(cert["level"])
         lanes = rows.setdefault(k, [])
-        lanes.insert(0, Lane("published", T.code(cid.split(":")[-1]),
+        lanes.insert(0, Lane("published", short_place(claims[cid]),
                              C.published_bounds(claims[cid].get("published")) or [], cid))
     for cid in ids:
         cert = certs[cid]
@@ -718,19 +728,20 @@ OVERVIEW_LEGEND = (r"\textcolor{black}{$\vdash\!\dashv$} printed range \quad "
 
 def overview_figure(paper: str, scheme: str, rows: dict[int, list[Lane]], name: str,
                     specials: list[Fraction], certificates: list[str | None]) -> Figure:
-    axis, _ = overview_axis(rows, name, specials, T.code(scheme))
+    words = T.scheme_words(scheme)  # "the six-point scheme"
+    axis, _ = overview_axis(rows, name, specials, T.text(words[0].upper() + words[1:]))
     certificates = [p for p in certificates if p and ("criterion" in p or p.count(".") <= 2)]
     picture = "\n".join([r"\begin{tikzpicture}", axis,
                           rf"\node[legend below] at (current axis.below south) "
                           rf"{{{OVERVIEW_LEGEND}}};", r"\end{tikzpicture}"])
-    caption = (rf"Overview of {T.code(scheme)}: for each level $k$ (one band), the range each "
+    caption = (rf"Overview of {T.text(words)}: for each level $k$ (one band), the range each "
                rf"continuity statement prints (labelled with its place), the exact set where "
                rf"Huang's criterion holds, where $C^k$ is certified (JSR below 1) and where "
                rf"it is certified not to hold ($\rho(T_w) > 1$), on one axis of "
                rf"${C.param_tex(name)}$. Certificates: {cert_names(certificates)}.")
     placed = sorted(ln.claim for lanes in rows.values() for ln in lanes if ln.claim)
     return Figure(f"fig:overview:{paper}:{scheme}", placed, picture, caption,
-                  f"Overview of {T.code(scheme)}", {})
+                  f"Overview of {T.text(words)}", {})
 
 
 SUMMARY_LEGEND = (r"\textcolor{lvl1!75}{\rule[-0.2ex]{1.4em}{1.4ex}} certified $C^k$ \quad "
@@ -777,7 +788,7 @@ def summary_figure(paper: str, families: list[tuple[str, dict[int, list[Lane]], 
                       for cid, scheme, k, *_ in rows)
     picture = "\n".join([
         r"\begin{tikzpicture}",
-        rf"\begin{{axis}}[overviewaxis, width=0.4\textwidth, height={0.55 * y + 1.4:.2f}cm, "
+        rf"\begin{{axis}}[overviewaxis, width=0.39\textwidth, height={0.55 * y + 1.4:.2f}cm, "
         rf"xmin=0, xmax=1, ymin=0.4, ymax={y + 0.6}, y dir=reverse, ytick={{{ticks}}}, "
         rf"yticklabels={{{labels}}}, ylabel={{}}, yticklabel style={{font=\small}}, "
         rf"xtick={{0,0.5,1}}, xticklabels={{lower end,middle,upper end}}, "
@@ -954,9 +965,13 @@ def region_figures(claim: dict[str, Any], cert: dict[str, Any] | None) -> list[F
     tail = ("" if best is None else
             rf" The circle marks the smoothest member found, $({best['point'][0]}, {best['point'][1]})$, "
             rf"$C^{{{best['class']}}}$ with H\"older exponent in $[{best['holder_lower']}, {best['holder_upper']}]$.")
-    caption = (rf"The plane of ${C.param_tex(p)}, {C.param_tex(q)}$ of \claimref{{{claim['id']}}}: cells certified "
-               rf"$C^0$ to $C^3$ (light to dark blue), where $C^0$ fails (red), undecided (white); black: the "
-               rf"algebraic curves $g_w = 0$ of the failing products; dashed: the axis slices.{tail} "
+    picture = figures_region.region_figure(claim, cert)
+    curves = (r"; black: the algebraic curves $g_w = 0$ of the failing products, where they cross "
+              r"the undecided cells" if r"\fill[black]" in picture else "")
+    caption = (rf"The plane of ${C.param_tex(p)}, {C.param_tex(q)}$ of \claimplace{{{claim['id']}}} "
+               rf"(the ticks are the ends of the certified box): cells certified "
+               rf"$C^0$ to $C^3$ (light to dark blue), where $C^0$ fails (red), undecided "
+               rf"(white){curves}; dashed: the axis slices.{tail} "
                rf"Drawn from {cert_names([claim.get('certificate')])}.")
-    return [Figure(f"fig:region:{claim['paper']}:{place_name(claim['id'])}", [claim["id"]], figures_region.region_figure(claim, cert),
-                   caption, f"The certified regions of {T.code(place_name(claim['id']))}")]
+    return [Figure(f"fig:region:{claim['paper']}:{place_name(claim['id'])}", [claim["id"]], picture,
+                   caption, rf"The certified regions of \claimplace{{{claim['id']}}}")]

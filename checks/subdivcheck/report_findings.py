@@ -19,6 +19,7 @@ from . import report_certs as C
 from . import report_exact as E
 from . import report_tex as T
 from .report_tables import anchor, natural, place
+from .report_tex import location_head
 from .report_values import matrix_anchor, printed_tex, shown
 
 SEVERITIES = ("result", "misprint", "artefact", "unclassified")
@@ -71,11 +72,6 @@ def conclusion(note: str | None) -> str:
     without the detail after a colon when that clause is long."""
     clause = re.split(r";\s|\.\s+(?=[A-Z])", " ".join((note or "").split()), maxsplit=1)[0]
     return clause.split(": ")[0] if len(clause) > 100 else clause
-
-
-def location_head(claim: dict[str, Any]) -> str:
-    """The location up to its first comma-free qualifier: "Theorem 3, item 2"."""
-    return claim["location"].split(";")[0].split(" (")[0]
 
 
 # ------------------------------------------------------------------ key findings
@@ -316,7 +312,8 @@ def exact_sets_tex(data: dict[str, Any], certs: dict[str, dict],
             shown(c, "published", certs.get(c["id"])), criterion_tex(c, certs),
             rf"${var} \in {E.union_tex(sets.fails)}$" if sets.fails else "---",
             (rf"${E.compact_tex(sets.holds)}$" if sets.holds else "---")
-            + (rf"; undecided on ${E.compact_tex(sets.undecided)}$" if sets.undecided else "")
+            + (rf"; undecided on ${E.compact_tex(sets.undecided, outward=True)}$"
+               if sets.undecided else "")
             + ("; ends: " + E.ends_tex(certs.get(c["id"])) if E.ends_tex(certs.get(c["id"])) else ""),
             rf"\verdict{{{c['verdict']}}}"]) + r" \\")
     if not families:
@@ -325,14 +322,15 @@ def exact_sets_tex(data: dict[str, Any], certs: dict[str, dict],
     for (paper, scheme), lines in families.items():
         label = f"fig:overview:{paper}:{scheme}"
         figure = rf", Figure~\ref{{{label}}}" if label in figures else ""
-        rows += [rf"\multicolumn{{6}}{{@{{}}l}}{{\emph{{{T.text((scheme or paper).replace('_', ' '))} "
-                 rf"scheme}}{figure}}} \\*",
+        words = T.scheme_words(scheme or paper)  # "the four-point ternary scheme"
+        words = words[4:] if words.startswith("the ") else words.replace("_", " ") + " scheme"
+        rows += [rf"\multicolumn{{6}}{{@{{}}l}}{{\emph{{{T.text(words)}}}{figure}}} \\*",
                  *lines, r"\addlinespace"]
     head = (r"\toprule Statement & Printed & Huang's criterion & Fails (exact) & Certified & "
             r"Verdict \\ \midrule")
     return "\n".join([
         r"{\footnotesize\setlength{\tabcolsep}{3pt}",
-        r"\begin{longtable}{@{}P{2.0cm}P{2.9cm}P{2.7cm}P{3.8cm}P{2.9cm}l@{}}",
+        r"\begin{longtable}{@{}P{2.0cm}P{2.3cm}P{2.3cm}P{3.6cm}P{4.1cm}l@{}}",
         r"\caption{Exact smoothness sets of the continuity statements, by scheme family: the "
         r"printed range, the exact set where Huang's criterion (Step 4) holds, where the scheme "
         r"is certified not to be $C^k$ (exact ends), and where $C^k$ is certified (ends rounded "

@@ -275,11 +275,11 @@ def paper_tex(paper: dict[str, Any], claims: list[dict[str, Any]], certs: dict[s
 # ------------------------------------------------------------------ macros for prose
 
 def macros_tex(data: dict[str, Any], certs: dict[str, dict]) -> str:
-    r"""``\claimdefine{id}{verdict}{anchor}{derived}`` for every claim, read by \claimref,
-    \claimverdict and \claimvalue in hand-written prose."""
+    r"""``\claimdefine{id}{verdict}{anchor}{derived}{place}`` for every claim, read by \claimref,
+    \claimplace (the place as a link, for captions), \claimverdict and \claimvalue."""
     out = []
     for c in data["claims"]:
         cert = certs.get(c["id"])
         out.append(rf"\claimdefine{{{c['id']}}}{{{c['verdict']}}}{{{anchor(c['id'])}}}"
-                   rf"{{{shown(c, 'derived', cert)}}}")
+                   rf"{{{shown(c, 'derived', cert)}}}{{{T.text(T.location_head(c))}}}")
     return "\n".join(out) + "\n"

@@ -103,13 +103,44 @@ def _first_formula(s: str) -> tuple[int, int, str] | None:
     return m.start(), close + 1, math_
 
 
+ROOT_PROSE = re.compile(r"(-?\d+\.\d+) \(root of ([^()]+)\)|\(root of ([^()]+?) near (-?\d+\.\d+)\.*\)"
+                        r"|\(minimal polynomial ([^,()]+), in \[(-?\d+(?:/\d+)?), (-?\d+(?:/\d+)?)\]\)")
+
+
+def _root_prose(s: str) -> tuple[int, int, str] | None:
+    """The first algebraic number of the checker's prose ("0.19272925 (root of 32*theta**3 +
+    4*theta - 1)", "(root of x**3 - 2 near 1.2599)", "(minimal polynomial p, in [l, u])"):
+    (start, end, math "the real root
+    approx 0.1927293 of 32 theta^3 + 4 theta - 1"), or None."""
+    for m in ROOT_PROSE.finditer(s):
+        decimal, poly = (m[1], m[2]) if m[1] else (m[4], m[3]) if m[3] else (None, m[5])
+        node = parse_expr(poly)
+        coeffs = coefficients(node) if node is not None else None
+        if not coeffs or len(coeffs) < 2:
+            continue
+        if decimal is None:  # "(minimal polynomial p, in [lo, hi])": the value of that root
+            lo, hi = Fraction(m[6]), Fraction(m[7])
+            return m.start(), m.end(), "(" + algebraic(coeffs, lo, hi, var=name_tex(
+                next(iter(symbols(node)), "x")) or "x") + ")"
+        var = next(iter(symbols(node)), "x")
+        return m.start(), m.end(), (rf"\text{{the real root }}\approx {decimal}"
+                                    rf"\text{{ of }}\allowbreak {poly_tex(coeffs, name_tex(var) or var)}")
+    return None
+
+
 def text(s: str) -> str:
     """Plain text as LaTeX: specials escaped, Greek names, simple scripts (``x^2``, ``x**2``,
-    ``z^{j/2}``, ``m_(ai+l)``, ``A0`` as A_0), sums and ``ceil``, ``sqrt``, ``log_2`` set in math."""
+    ``z^{j/2}``, ``m_(ai+l)``, ``A0`` as A_0), sums and ``ceil``, ``sqrt``, ``log_2`` set in math;
+    the checker's algebraic numbers as "the real root approx x of p"."""
+    root = _root_prose(s)
+    if root:
+        start, end, tex_ = root
+        return spaced(s[:start]) + rf"\({tex_}\)" + spaced(s[end:])
     s = re.sub(r"\s+", " ", re.sub(r"(?<=[\w)])\*\*(?=[\w(-])", "^", s)).strip()
     for ascii_form, spelled in SPELLING.items():
         s = s.replace(ascii_form, spelled)
     s = re.sub(r"(?<![A-Za-z])oo(?![A-Za-z])", "\u221e", s)  # sympy's infinity
+    s = re.sub(r"(?:(?<=^)|(?<=[\s(\[,=]))-(?=[\d\u221e])", "\u2212", s)  # a negative number, -9 and -oo: a minus sign
     s = s.replace("<=", "\u2264").replace(">=", "\u2265").replace(" -> ", " \u2192 ")
     s = re.sub(r"(?<=[\w)])\*(?=[A-Za-z(])", " ", s)  # 32*theta^3, j*z: implicit product
     s = re.sub(r"\b(\d+) ([a-z]+)\(s\)", lambda m: m[1] + " " + m[2] + ("" if m[1] == "1" else "s"),
@@ -163,9 +194,15 @@ def _text(s: str) -> str:
     return TEXT_TOKEN.sub(token, s)
 
 
+def location_head(claim: dict[str, Any]) -> str:
+    """The location up to its first comma-free qualifier: "Theorem 3, item 2"."""
+    return claim["location"].split(";")[0].split(" (")[0]
+
+
 def scheme_words(s: str) -> str:
-    """A scheme's identifier in prose as words: "four_point" -> "the four-point scheme"."""
-    return re.sub(r"\b([a-z]+)_point((?:_[a-z0-9]+)*)\b",
+    """A scheme's identifier in prose as words: "four_point" -> "the four-point scheme" (not
+    inside a claim id such as huang2006:sec4.six_point)."""
+    return re.sub(r"(?<![.:])\b([a-z]+)_point((?:_[a-z0-9]+)*)\b",
                   lambda m: f"the {m[1]}-point{m[2].replace('_', ' ')} scheme", s)
 
 
@@ -278,6 +315,7 @@ MATH_TOKEN = re.compile(r"\\[A-Za-z]+|\\[{}|,;:! ]|\\.|[{}^_]|\s+|.", re.S)
 CJK = re.compile(r"[\u2E80-\u9FFF\uF900-\uFAFF\uFE30-\uFE4F\uFF00-\uFFEF]+")
 PROSE = re.compile(r"(?<![\\A-Za-z])[A-Za-z]{2,}\s+[a-z]{2,}(?![A-Za-z])")
 WORD = re.compile(r"(?<![\\A-Za-z])[A-Za-z]{3,}(?![A-Za-z])")
+GREEK_WORD = re.compile(r"(?<![\\A-Za-z])(%s)(\d*)(?![A-Za-z\d])" % "|".join(GREEK))
 
 
 def checked_math(s: str) -> str | None:
@@ -388,7 +426,9 @@ def checked_math(s: str) -> str | None:
         i += 1
     if len(stack) != 1 or stack[0][0] != 0:
         return None
-    return WORD.sub(lambda m: r"\mathrm{%s}" % m.group(0), "".join(out).strip())
+    joined = GREEK_WORD.sub(lambda m: "\\" + m[1] + (f"_{{{m[2]}}}" if m[2] else "") + " ",
+                            "".join(out).strip())  # a transcribed alpha2 is the paper's alpha_2
+    return WORD.sub(lambda m: r"\mathrm{%s}" % m.group(0), joined)
 
 
 def depth_ok(s: str) -> bool:

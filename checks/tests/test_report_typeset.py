@@ -142,6 +142,20 @@ def test_checker_prose_in_words_and_formulas() -> None:
     assert T.text("a^-k") == r"\(a^{-k}\)"
 
 
+def test_scheme_words_leave_claim_ids_alone() -> None:
+    assert T.scheme_words("four_point (huang2006:sec4.six_point)") == \
+        "the four-point scheme (huang2006:sec4.six_point)"
+
+
+def test_checker_algebraic_numbers_in_prose_are_typeset_as_roots() -> None:
+    tex = T.text("on (0, 0.19272925 (root of 32*theta**3 + 4*theta - 1)) U (2, oo)")
+    assert tex == (r"on (0, \(\text{the real root }\approx 0.19272925\text{ of }\allowbreak "
+                   r"32\theta^{3} + 4\theta - 1\)) \(\cup\) (2, \(\infty\))")
+    assert "root of" not in T.text("(root of alpha3**2 - 2 near 1.4142136...)")
+    tex = T.text("the end (minimal polynomial x**2 - 2, in [1, 2]) is a root")
+    assert "minimal polynomial" not in tex and r"\sqrt{2}" in tex  # a quadratic's closed form
+
+
 def test_remark1_not_in_error_names_the_window() -> None:
     claim = {"id": "p:remark1", "kind": "romani", "derived_tex": None,
              "derived": [{"polynomial": {"var": "z", "coeffs": ["0", "0", "1"]}}, False]}
@@ -176,9 +190,24 @@ def test_the_checkers_prose_sets_its_formulas_in_math() -> None:
     sums of the checker's notes come out as mathematics, never as raw ASCII."""
     assert T.text("a m_i^(k) = m_(i-a+1)^(k+1)") == r"a \(m_{i}^{(k)}\) = \(m_{i-a+1}^{(k+1)}\)"
     assert T.text("a^(5)(1) and z^(a-1)") == r"\(a^{(5)}\)(1) and \(z^{a-1}\)"
-    assert T.text("-6 A0 M2") == r"-6 \(A_{0}\) \(M_{2}\)"
+    assert T.text("-6 A0 M2") == r"\(-\)6 \(A_{0}\) \(M_{2}\)"  # a minus sign, not a hyphen
     assert T.text("N = ceil(w/(a-1))") == r"N = \(\lceil w/(a-1)\rceil\)"
-    assert T.text("(-3 + sqrt(21))/128") == r"(-3 + \(\sqrt{21}\))/128"
+    assert T.text("(-3 + sqrt(21))/128") == r"(\(-\)3 + \(\sqrt{21}\))/128"
     assert T.text("prod_(i<=k) x") == r"\(\prod_{i\le k}\) x"
     assert T.text("Hoelder exponent -log_2 JSR") == r"Hölder exponent -\(\log_{2}\) JSR"
     assert T.text("see sec2.2.dyn_c1") == r"see sec2.2.dyn\_c1"  # identifiers stay text
+
+
+def test_a_transcribed_greek_name_with_an_index_is_typeset_as_greek() -> None:
+    tex = T.printed("再生数为 3 时的扰动参数取值和生成函数; alpha2, alpha3 为任意值")
+    assert "mathrm" not in tex and r"\alpha_{2}" in tex and r"\alpha_{3}" in tex
+
+
+def test_an_undecided_gap_is_rounded_outwards_so_its_ends_stay_ordered() -> None:
+    from subdivcheck import report_exact as E
+    root = E.End(r"\text{the real root}\approx -1.985667", -1.985667331, False)
+    rational = E.End(r"-\frac{1040867}{524288}", -1040867 / 524288, False)  # -1.985296...
+    gap = E.compact_tex([E.Span(root, rational)], outward=True)
+    assert gap.endswith(", -1.985)")  # not -1.986, which would lie left of the root
+    assert E.compact_tex([E.Span(E.End(rational.tex, rational.value, True), None)]) == \
+        r"[-1.985, \infty)"  # a certified piece: rounded inwards, meeting the gap
