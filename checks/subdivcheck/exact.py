@@ -234,6 +234,13 @@ def less(a: Algebraic, b: Algebraic) -> bool:
     return a.hi < b.lo
 
 
+def equal(a: Algebraic, b: Algebraic) -> bool:
+    """``a == b``: the same minimal polynomial and a root of it in the meet of the two isolating
+    intervals (that root is then the one root of each)."""
+    lo, hi = max(a.lo, b.lo), min(a.hi, b.hi)
+    return a.poly == b.poly and lo <= hi and (a.poly(lo) == 0 or sturm_count(a.poly, lo, hi) > 0)
+
+
 def crossing_candidates(entries: list[dict], crossings: list[sympy.Poly | flint.fmpq_poly]) -> list[Algebraic]:
     """The certificate's ``candidates``, verified to be all the real roots of the crossing polynomials
     (sorted, each a root of their square-free product, as many as that product has real roots)."""

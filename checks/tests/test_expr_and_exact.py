@@ -5,7 +5,7 @@ import flint
 import pytest
 import sympy
 
-from subdivcheck.exact import Algebraic, CertificateError, algebraic, schur_stable, sturm_count
+from subdivcheck.exact import Algebraic, CertificateError, algebraic, equal, schur_stable, sturm_count
 from subdivcheck.expr import ParseError, parse, to_sympy
 from subdivcheck.outcome import equals_algebraic
 
@@ -72,3 +72,11 @@ def test_schur_cohn_against_known_roots():
     assert schur_stable([q(-1), q(0), q(1)]) is False  # roots +-1 on the circle
     assert schur_stable([q(1, 2), q(-3, 2), q(1)]) is False  # roots 1/2 and 1
     assert sturm_count(flint.fmpq_poly([-2, 0, 1]), q(0), q(2)) == 1
+
+
+def test_algebraic_equality_needs_a_common_root_not_overlapping_intervals():
+    """x^2 - 2: [0, 3/2] isolates sqrt 2 and [-3/2, 1/2] isolates -sqrt 2; they overlap but differ."""
+    plus = algebraic({"poly": ["-2", "0", "1"], "interval": ["0", "3/2"]})
+    minus = algebraic({"poly": ["-2", "0", "1"], "interval": ["-3/2", "1/2"]})
+    narrow = algebraic({"poly": ["-2", "0", "1"], "interval": ["7/5", "3/2"]})
+    assert not equal(plus, minus) and equal(plus, narrow) and equal(narrow, plus)

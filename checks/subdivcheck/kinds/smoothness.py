@@ -236,9 +236,8 @@ def less(a: Number, b: Number) -> bool:
         if isinstance(first.value, Algebraic) and second.node is not None \
                 and equals_algebraic(second.node, first.value):
             return False
-    if isinstance(a.value, Algebraic) and isinstance(b.value, Algebraic) and a.value.poly == b.value.poly \
-            and not (a.value.hi < b.value.lo or b.value.hi < a.value.lo):
-        return False  # one root of an irreducible polynomial, isolated by both intervals
+    if isinstance(a.value, Algebraic) and isinstance(b.value, Algebraic) and exact.equal(a.value, b.value):
+        return False
     if not isinstance(a.value, Algebraic) and not isinstance(b.value, Algebraic) \
             and sympy.simplify(a.value - b.value) == 0:
         return False
@@ -376,7 +375,7 @@ def verify_open_end(facts: dict, entry: dict, where: str) -> None:
             f"{where}: side must be lo or hi and the reason a non-empty text")
     b = exact.algebraic(entry["b"])
     ends = [cell[0 if entry["side"] == "hi" else 1] for cell in facts["refuted"]]
-    require(any(e is not None and not exact.less(b, e) and not exact.less(e, b) and e.poly == b.poly for e in ends),
+    require(any(e is not None and exact.equal(b, e) for e in ends),
             f"{where}: b is not the {'lower' if entry['side'] == 'hi' else 'upper'} end of a refuted cell")
 
 
