@@ -71,7 +71,7 @@ def decide(claim: Claim, equal: bool, published: Any, derived: Any, note_equal: 
     """``confirmed`` or ``erratum`` (with the corrected value) for a comparison of values."""
     note = note_equal if equal else note_differs
     return Outcome("confirmed" if equal else "erratum", show(published), structured(derived),
-                   tex(published), tex(derived), note)
+                   tex(published), tex(derived), note, {"published_value": structured(published)})
 
 
 def decide_text(claim: Claim, equal: bool, published: object, derived: object, note_equal: str,
@@ -79,7 +79,9 @@ def decide_text(claim: Claim, equal: bool, published: object, derived: object, n
     """Like :func:`decide` for values given as text (printed equations), never sympified."""
     text = lambda v: v if isinstance(v, str) else "[" + ", ".join(text(x) for x in v) + "]" if isinstance(v, (list, tuple)) else show(v)  # noqa: E731
     note = note_equal if equal else note_differs
-    return Outcome("confirmed" if equal else "erratum", text(published), structured(derived), None, None, note)
+    words = isinstance(published, str) or isinstance(published, (list, tuple)) and any(isinstance(v, str) for v in published)
+    return Outcome("confirmed" if equal else "erratum", text(published), structured(derived), None, None, note,
+                   {} if words else {"published_value": structured(published)})
 
 
 def published_expr(claim: Claim, scheme: SchemeEntry, key: str, extra: set[str] = frozenset()) -> sympy.Expr:

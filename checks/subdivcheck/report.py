@@ -75,8 +75,9 @@ def load(path: Path) -> dict[str, Any]:
         for key in OPTIONAL_CLAIM_KEYS:
             need(isinstance(c.get(key), (str, type(None))), f"claims[{i}].{key}",
                  "not a string or null")
-        need(structured(c.get("derived")), f"claims[{i}].derived",
-             "not text, null or a structured value (checks/FORMAT.md, \"Structured values\")")
+        for key in ("derived", "published_value"):
+            need(structured(c.get(key)), f"claims[{i}].{key}",
+                 "not text, null or a structured value (checks/FORMAT.md, \"Structured values\")")
         need(c["paper"] in papers, f"claims[{i}].paper", f"unknown paper {c['paper']!r}")
         need(c["verdict"] in VERDICTS, f"claims[{i}].verdict",
              f"{c['verdict']!r} is not one of {', '.join(VERDICTS)}")

@@ -170,7 +170,7 @@ def published_bounds(text: str | None) -> list[tuple[float | None, float | None]
         ends: list[float | None] = []
         for end, inf in zip(inner, ("-oo", "oo")):
             end = end.strip()
-            node = None if end == inf else T.parse_expr(end)
+            node = None if end == inf else T.parse_display(end)
             if end != inf and node is None:
                 return None
             try:
@@ -181,7 +181,7 @@ def published_bounds(text: str | None) -> list[tuple[float | None, float | None]
     return out
 
 
-def node_float(node: T.Expr, x: float | None = None) -> float:
+def node_float(node: T.X.Node, x: float | None = None) -> float:
     """A float value of an expression tree (``root(p, lo, hi)`` by bisection); drawing only."""
     op, args = node.op, node.args
     if op == "num":

@@ -19,8 +19,6 @@ from typing import Any
 from . import report_certs as C
 from . import report_tex as T
 
-RATIONAL = re.compile(r"-?\d+(?:/\d+)?")
-ROOT = re.compile(r"(?:the )?root of (.+) in \[\s*(-?\d+(?:/\d+)?),\s*(-?\d+(?:/\d+)?)\s*\]")
 
 
 BRIEF_DEGREE = 6  # above this degree a compact line names the degree instead of the polynomial
@@ -75,46 +73,25 @@ def union_tex(spans: list[Span]) -> str:
 # ------------------------------------------------------------------ from the verdicts' truth
 
 def truth_end(end: dict[str, Any], var: str) -> End | None:
-    """An end of the ``truth`` field; None when unbounded."""
-    dec = str(end.get("decimal", ""))
-    if dec in ("-inf", "inf"):
+    """An end of the ``truth`` field, read from its structured fields ``poly`` (the integer
+    minimal polynomial, ascending) and ``interval`` (an isolating ``[lo, hi]``, rationals;
+    checks/FORMAT.md, "Exact smoothness sets"); None when unbounded."""
+    if str(end.get("decimal", "")) in ("-inf", "inf"):
         return None
-    exact = str(end.get("exact", "")).strip()
+    try:
+        poly = [Fraction(int(c)) for c in end["poly"]]
+        lo, hi = (Fraction(str(v)) for v in end["interval"])
+    except (KeyError, TypeError, ValueError, ZeroDivisionError):
+        raise ValueError(f"truth end {end.get('exact')!r} has no integer 'poly' and rational "
+                         "'interval'") from None
+    if len(poly) < 2 or poly[-1] == 0 or lo > hi:
+        raise ValueError(f"truth end {end.get('exact')!r}: 'poly' {end['poly']} and 'interval' "
+                         f"{end['interval']} do not define a number")
     closed = bool(end.get("closed"))
-    if RATIONAL.fullmatch(exact):
-        v = Fraction(exact)
+    if len(poly) == 2:
+        v = -poly[0] / poly[1]
         return End(T.frac(v), float(v), closed)
-    m = ROOT.fullmatch(exact)
-    poly = polynomial(m.group(1), var) if m else None
-    if poly is not None:
-        lo, hi = Fraction(m.group(2)), Fraction(m.group(3))
-        words = root_words(poly, lo, hi, var)
-        return End(words, float(dec), closed)
-    raise ValueError(f"truth end {exact!r} is neither a rational nor 'the root of p in [l, u]'")
-
-
-TERM = re.compile(r"\s*([+-])?\s*(?:(\d+(?:/\d+)?)\s*\*?\s*)?(?:([A-Za-z]\w*)(?:\s*(?:\*\*|\^)\s*(\d+))?)?")
-
-
-def polynomial(text: str, var: str) -> list[Fraction] | None:
-    """Ascending coefficients of a polynomial in one variable written as a sum of terms
-    ``c*var^n`` (the input grammar; sympy's ``**`` is accepted too); None if the text is anything else (nothing is
-    evaluated)."""
-    coeffs: dict[int, Fraction] = {}
-    pos, text = 0, text.strip()
-    while pos < len(text):
-        m = TERM.match(text, pos)
-        sign, c, name, power = m.groups() if m else (None,) * 4
-        if not m or m.end() == pos or (c is None and name is None) or (pos and sign is None) \
-                or (name is not None and name != var):
-            return None
-        n = 0 if name is None else int(power or 1)
-        v = Fraction(c or 1) * (-1 if sign == "-" else 1)
-        coeffs[n] = coeffs.get(n, Fraction(0)) + v
-        pos = m.end()
-    if not coeffs:
-        return None
-    return [coeffs.get(i, Fraction(0)) for i in range(max(coeffs) + 1)]
+    return End(root_words(poly, lo, hi, var), T.algebraic_value(poly, lo, hi), closed)
 
 
 def from_truth(truth: dict[str, Any]) -> ExactSets:

@@ -12,6 +12,8 @@ from math import floor, isfinite, log10
 from fractions import Fraction
 from typing import Any, Iterable
 
+from . import expr as X
+
 TEXT_ESCAPES = {"\\": r"\textbackslash{}", "{": r"\{", "}": r"\}", "_": r"\_", "&": r"\&",
                 "%": r"\%", "#": r"\#", "$": r"\$", "^": r"\textasciicircum{}",
                 "~": r"\textasciitilde{}", "<": r"\textless{}", ">": r"\textgreater{}",
@@ -114,7 +116,7 @@ def _root_prose(s: str) -> tuple[int, int, str] | None:
     approx 0.1927293 of 32 theta^3 + 4 theta - 1"), or None."""
     for m in ROOT_PROSE.finditer(s):
         decimal, poly = (m[1], m[2]) if m[1] else (m[4], m[3]) if m[3] else (None, m[5])
-        node = parse_expr(poly)
+        node = parse_display(poly)
         coeffs = coefficients(node) if node is not None else None
         if not coeffs or len(coeffs) < 2:
             continue
@@ -615,105 +617,33 @@ def interval_set(components: Iterable[tuple[str, str | None, str | None, str]]) 
 
 # ------------------------------------------------------------------ expressions as text
 
-# A small parser for display only: the transcription grammar (rationals, names, + - * / ^,
-# sqrt, root(p, lo, hi), sets of intervals joined by " U ") and sympy's printed form (**, function
-# calls such as binomial, Sum, CRootOf), and equations "lhs = rhs". Nothing is evaluated.
-EXPR_TOKEN = re.compile(r"\s*(?:(\d+(?:\.\d+)?)|([A-Za-z_][A-Za-z_0-9]*)|(\*\*|<=|>=|\S))")
-PRECEDENCE = {"eq": 0, "add": 1, "sub": 1, "neg": 2, "mul": 3, "div": 4, "pow": 5, "num": 6,
-              "sym": 6, "call": 6, "tuple": 6}
-RELATIONS = {"=": "=", "<": "<", ">": ">", "<=": r"\le", ">=": r"\ge"}
+# Expressions are read by the checker's one grammar parser (subdivcheck.expr; sympy's printed
+# ``**`` is its ``^``) and typeset from the tree. Nothing is evaluated.
+PRECEDENCE = {"add": 1, "sub": 1, "neg": 2, "mul": 3, "div": 4, "pow": 5, "num": 6, "sym": 6,
+              "call": 6}
+RELATIONS = {"<=": r"\le", ">=": r"\ge", "=": "=", "<": "<", ">": ">"}
 
 
-class Expr:
-    def __init__(self, op: str, args: tuple = (), value: Any = None):
-        self.op, self.args, self.value = op, args, value
-
-
-def parse_expr(s: str) -> Expr | None:
-    """A tree of ``s``, or None if it is not an expression of the display grammar."""
-    tokens = [(n or w or o) for n, w, o in EXPR_TOKEN.findall(s)]
-    if "".join(tokens) != re.sub(r"\s+", "", s):
-        return None
-    pos = 0
-
-    def peek() -> str | None:
-        return tokens[pos] if pos < len(tokens) else None
-
-    def take() -> str:
-        nonlocal pos
-        if pos >= len(tokens):
-            raise ValueError("end")
-        pos += 1
-        return tokens[pos - 1]
-
-    def relation() -> Expr:
-        node = expr()
-        while peek() in RELATIONS:
-            rel = RELATIONS[take()]
-            node = Expr("eq", (node, expr()), rel)
-        return node
-
-    def expr() -> Expr:
-        node = term()
-        while peek() in ("+", "-"):
-            node = Expr("add" if take() == "+" else "sub", (node, term()))
-        return node
-
-    def term() -> Expr:
-        node = unary()
-        while peek() in ("*", "/"):
-            node = Expr("mul" if take() == "*" else "div", (node, unary()))
-        return node
-
-    def unary() -> Expr:
-        if peek() in ("-", "+"):
-            return Expr("neg", (unary(),)) if take() == "-" else unary()
-        base = atom()
-        if peek() in ("^", "**"):
-            take()
-            return Expr("pow", (base, unary()))
-        return base
-
-    def atom() -> Expr:
-        tok = take()
-        if re.fullmatch(r"\d+(?:\.\d+)?", tok):
-            return Expr("num", value=tok)
-        if re.fullmatch(r"[A-Za-z_]\w*", tok):
-            if peek() == "(":
-                take()
-                args = [relation()]
-                while peek() == ",":
-                    take()
-                    args.append(relation())
-                if take() != ")":
-                    raise ValueError(")")
-                return Expr("call", tuple(args), tok)
-            return Expr("sym", value=tok)
-        if tok == "(":
-            items = [relation()]
-            while peek() == ",":
-                take()
-                items.append(relation())
-            if take() != ")":
-                raise ValueError(")")
-            return items[0] if len(items) == 1 else Expr("tuple", tuple(items))
-        raise ValueError(tok)
-
+def parse_display(s: str) -> X.Node | None:
+    """The tree of an expression of the grammar (any names, free exponents), or None."""
+    s = s.replace("**", "^")
+    names = {v for kind, v in X.tokenize(s) if kind == "name"} - set(X.FUNCTIONS)
     try:
-        node = relation()
-    except (ValueError, RecursionError):
+        return hoist(X.parse(s, names, free_exponents=True))
+    except (X.ParseError, RecursionError):
         return None
-    return hoist(node) if pos == len(tokens) else None
 
 
-def hoist(node: Expr) -> Expr:
+def hoist(node: X.Node) -> X.Node:
     """Signs moved out of products and quotients: (-j) z / 8 -> -(j z / 8)."""
     args = tuple(hoist(a) for a in node.args)
     if node.op in ("mul", "div") and args[0].op == "neg":
-        return Expr("neg", (hoist(Expr(node.op, (args[0].args[0], args[1]))),))
+        return X.Node("neg", (hoist(X.Node(node.op, (args[0].args[0], args[1]))),))
     if node.op == "neg" and args[0].op == "neg":
         return args[0].args[0]
-    return Expr(node.op, args, node.value)
+    if node.op == "num" and node.value < 0:  # a negative exponent, folded by the parser
+        return X.Node("neg", (X.Node("num", value=-node.value),))
+    return X.Node(node.op, args, node.value)
 
 
 def name_tex(name: str) -> str | None:
@@ -733,14 +663,11 @@ def name_tex(name: str) -> str | None:
     return None
 
 
-FUNCTION_TEX = {"exp": r"\exp", "log": r"\log", "sin": r"\sin", "cos": r"\cos"}
-
-
-def expr_tex(node: Expr, parent: int = 0) -> str:
-    """A tree of :func:`parse_expr` as math (no $); ValueError for what it cannot show."""
+def node_tex(node: X.Node, parent: int = 0) -> str:
+    """A tree of :func:`parse_display` as math (no $); ValueError for a name it cannot show."""
     op, args = node.op, node.args
     if op == "num":
-        return node.value
+        return frac(node.value)
     if op == "sym":
         out = name_tex(node.value)
         if out is None:
@@ -748,35 +675,30 @@ def expr_tex(node: Expr, parent: int = 0) -> str:
         return out
     if op == "call":
         return call_tex(node)
-    if op == "tuple":
-        return "(" + ", ".join(expr_tex(a) for a in args) + ")"
-    if op == "eq":
-        out = f"{expr_tex(args[0])} {node.value} {expr_tex(args[1])}"
-    elif op == "div":
-        out = r"\frac{%s}{%s}" % (expr_tex(args[0]), expr_tex(args[1]))
+    if op == "div":
+        out = r"\frac{%s}{%s}" % (node_tex(args[0]), node_tex(args[1]))
     elif op == "pow":
-        out = "%s^{%s}" % (expr_tex(args[0], 5), expr_tex(args[1]))
+        out = "%s^{%s}" % (node_tex(args[0], 5), node_tex(args[1]))
     elif op == "neg":
-        out = "-" + expr_tex(args[0], 2)
+        out = "-" + node_tex(args[0], 2)
     elif op == "mul":
-        left, right = expr_tex(args[0], 3), expr_tex(args[1], 3)
+        left, right = node_tex(args[0], 3), node_tex(args[1], 3)
         numeric = right[:1].isdigit() or right.startswith("-") or right.startswith(r"\frac")
         out = left + (r" \cdot " if numeric else " ") + right
     else:
-        left, right = expr_tex(args[0], 1), expr_tex(args[1], 2)
+        left, right = node_tex(args[0], 1), node_tex(args[1], 2)
         out = left + (" + " if op == "add" else " - ") + right
     return rf"\left({out}\right)" if PRECEDENCE[op] < parent or (
         op == "neg" and parent >= 2) else out
 
 
-def symbols(node: Expr) -> set[str]:
-    return ({node.value} if node.op == "sym" else set()).union(*(symbols(a) for a in node.args
-                                                                 if isinstance(a, Expr)))
+def symbols(node: X.Node) -> set[str]:
+    return ({node.value} if node.op == "sym" else set()).union(*(symbols(a) for a in node.args))
 
 
-def coefficients(node: Expr) -> list[Fraction] | None:
-    """Ascending coefficients of a display tree that is a polynomial in (at most) one name with
-    rational coefficients; None otherwise (a tree of the grammar, not code: nothing is run)."""
+def coefficients(node: X.Node) -> list[Fraction] | None:
+    """Ascending coefficients of a tree that is a polynomial in (at most) one name with rational
+    coefficients; None otherwise."""
     if len(symbols(node)) > 1:
         return None
 
@@ -787,7 +709,7 @@ def coefficients(node: Expr) -> list[Fraction] | None:
                 out[i + j] += a * b
         return out
 
-    def walk(n: Expr) -> list[Fraction] | None:
+    def walk(n: X.Node) -> list[Fraction] | None:
         args = [walk(a) for a in n.args] if n.op in ("add", "sub", "mul", "neg", "pow", "div") \
             else []
         if any(a is None for a in args):
@@ -820,36 +742,38 @@ def coefficients(node: Expr) -> list[Fraction] | None:
     return out
 
 
-def call_tex(node: Expr) -> str:
+def call_tex(node: X.Node) -> str:
+    """The grammar's functions: sqrt(e), root(p, lo, hi), binom(n, k), sum(j, lo, hi, f)."""
     name, args = node.value, node.args
-    if name == "sqrt" and len(args) == 1:
-        return r"\sqrt{%s}" % expr_tex(args[0])
-    if name == "root" and len(args) == 3:
-        poly, lo, hi = coefficients(args[0]), coefficients(args[1]), coefficients(args[2])
-        def at(x: Fraction) -> Fraction:
-            return sum((c * x**i for i, c in enumerate(poly or [])), Fraction(0))
-        if poly and lo is not None and hi is not None and len(lo) == len(hi) == 1 \
-                and at(lo[0]) * at(hi[0]) < 0:  # a sign change: the decimal is that root's
-            var = next(iter(symbols(args[0])), "x")
-            return algebraic(poly, lo[0], hi[0], var="\\" + var if var in GREEK else var)
-        return r"\text{the root of }%s\text{ in }[%s, %s]" % tuple(expr_tex(a) for a in args)
-    if name in ("binomial", "binom") and len(args) == 2:
-        return r"\binom{%s}{%s}" % (expr_tex(args[0]), expr_tex(args[1]))
-    if name in ("Sum", "sum") and len(args) == 2 and args[1].op == "tuple" \
-            and len(args[1].args) == 3:  # sympy: Sum(f, (j, lo, hi))
-        j, lo, hi = (expr_tex(a) for a in args[1].args)
-        return r"\sum_{%s=%s}^{%s} %s" % (j, lo, hi, expr_tex(args[0], 3))
-    if name == "sum" and len(args) == 4:  # the grammar: sum(j, lo, hi, f)
-        j, lo, hi, f = (expr_tex(a) for a in args)
+    if name == "sqrt":
+        return r"\sqrt{%s}" % node_tex(args[0])
+    if name == "binom":
+        return r"\binom{%s}{%s}" % (node_tex(args[0]), node_tex(args[1]))
+    if name == "sum":
+        j, lo, hi, f = (node_tex(a) for a in args)
         return r"\sum_{%s=%s}^{%s} %s" % (j, lo, hi, f)
-    if name == "Eq" and len(args) == 2:
-        return f"{expr_tex(args[0])} = {expr_tex(args[1])}"
-    if name == "Abs" and len(args) == 1:
-        return r"\left|%s\right|" % expr_tex(args[0])
-    head = FUNCTION_TEX.get(name) or name_tex(name)
-    if head is None:
-        raise ValueError(name)
-    return head + r"\left(" + ", ".join(expr_tex(a) for a in args) + r"\right)"
+    poly, lo, hi = coefficients(args[0]), coefficients(args[1]), coefficients(args[2])
+
+    def at(x: Fraction) -> Fraction:
+        return sum((c * x**i for i, c in enumerate(poly or [])), Fraction(0))
+    if poly and lo is not None and hi is not None and len(lo) == len(hi) == 1 \
+            and at(lo[0]) * at(hi[0]) < 0:  # a sign change: the decimal is that root's
+        var = next(iter(symbols(args[0])), "x")
+        return algebraic(poly, lo[0], hi[0], var=name_tex(var) or var)
+    return r"\text{the root of }%s\text{ in }[%s, %s]" % tuple(node_tex(a) for a in args)
+
+
+def expression_tex(value: str) -> str | None:
+    """An expression, or a relation ``lhs = rhs`` (``<``, ``<=``, ...) of two, as math, or None."""
+    sides = re.split(r"\s*(<=|>=|=|<|>)\s*", value)
+    nodes = [parse_display(side) for side in sides[::2]]
+    if None in nodes:
+        return None
+    try:
+        texts = [node_tex(n) for n in nodes]
+    except ValueError:
+        return None
+    return texts[0] + "".join(f" {RELATIONS[rel]} {t}" for rel, t in zip(sides[1::2], texts[1:]))
 
 
 def grammar_tex(value: str, sets: bool = True) -> str | None:
@@ -875,14 +799,15 @@ def grammar_tex(value: str, sets: bool = True) -> str | None:
                 ends = []
                 for end in inner:
                     end = end.strip()
-                    node = None if end in ("-oo", "oo") else parse_expr(end)
+                    node = None if end in ("-oo", "oo") else parse_display(end)
                     if end not in ("-oo", "oo") and node is None:
                         raise ValueError(end)
-                    ends.append(None if node is None else expr_tex(node))
+                    ends.append(None if node is None else node_tex(node))
                 parts.append((piece[0], ends[0], ends[1], piece[-1]))
             return interval_set(parts)
-        node = parse_expr(value)
-        return None if node is None else expr_tex(node)
+        if value in ("True", "False"):
+            return r"\text{%s}" % value.lower()
+        return expression_tex(value)
     except (ValueError, RecursionError):
         return None
 

@@ -3,11 +3,11 @@
 The checker gives a derived value in the structured form of ``subdivcheck.values`` (lists,
 rationals, sets with exact ends, polynomials as coefficient lists, matrices, equations,
 expressions with their LaTeX; checks/FORMAT.md, "Structured values") or as its own words; it is
-typeset here from that structure, never by parsing text. A published value is the transcription's
-text with the checker's LaTeX of it (lists joined by ``,\\allowbreak``, read back into their
-items). A list is labelled by what the kind's list means (``[k, a^-k, d_k]`` becomes ``k = 3,
-a^{-k} = 1/8, d_3(z) = ...``); a published set without LaTeX is typeset from the transcription
-grammar. Whatever does not have the expected shape is shown as the checker wrote it.
+typeset here from that structure, never by parsing text. A published value is its structured
+form ``published_value`` where the checker compared exact values, else the transcription's text
+read by the grammar's one parser (``subdivcheck.expr``), else the checker's LaTeX of it. A list
+is labelled by what the kind's list means (``[k, a^-k, d_k]`` becomes ``k = 3, a^{-k} = 1/8,
+d_3(z) = ...``). Whatever does not have the expected shape is shown as the checker wrote it.
 """
 from __future__ import annotations
 
@@ -20,29 +20,6 @@ from fractions import Fraction
 from . import report_certs as C
 from . import report_exact as E
 from . import report_tex as T
-
-SEPARATOR = r",\allowbreak "
-
-
-def split_list(tex: str) -> list[str] | None:
-    """The items of a checker list ``[a,\\allowbreak b]``, or None if ``tex`` is not one."""
-    tex = tex.strip()
-    if not (tex.startswith("[") and tex.endswith("]")):
-        return None
-    body, items, depth, start, i = tex[1:-1], [], 0, 0, 0
-    while i < len(body):
-        if depth == 0 and body.startswith(SEPARATOR, i):
-            items.append(body[start:i])
-            i = start = i + len(SEPARATOR)
-            continue
-        if body[i] == "\\" and i + 1 < len(body) and not body[i + 1].isalpha():
-            i += 2  # \{ \} \, ...
-            continue
-        depth += (body[i] in "{[") - (body[i] in "}]")
-        i += 1
-    items.append(body[start:])
-    return [s.strip() for s in items] if depth == 0 else None
-
 
 Items = list  # a list whose leaves are math strings (no $), nested as the value's lists
 
@@ -79,15 +56,6 @@ def structured_tex(value: Any, var: str = "x") -> str:
 def leaves(value: Any, var: str = "x") -> Items | str:
     """A structured value as nested lists of math strings (its lists kept as lists)."""
     return [leaves(v, var) for v in value] if isinstance(value, list) else structured_tex(value, var)
-
-
-def tex_items(tex: str) -> Items | None:
-    """The checker's LaTeX of a published list read back into nested items (``[a,\\allowbreak
-    [b, c]]``), or None if ``tex`` is not a list."""
-    items = split_list(tex)
-    if items is None:
-        return None
-    return [tex_items(it) or it if it.startswith("[") else it for it in items]
 
 
 def flat(item: Items | str) -> str:
@@ -259,9 +227,10 @@ def shown(claim: dict[str, Any], which: str, cert: dict | None) -> str:
         typeset = row_slices_tex(cert)
         if typeset:
             return typeset
-    if which == "derived" and plain is not None and not isinstance(plain, str):
-        var = str((cert or {}).get("parameter") or "x")  # a structured value (values.py)
-        items = leaves(plain, var)
+    value = claim.get("published_value") if which == "published" else plain
+    if value is not None and not isinstance(value, str):  # a structured value (values.py)
+        var = str((cert or {}).get("parameter") or "x")
+        items = leaves(value, var)
         return T.math(labelled(items, kind, cert) if isinstance(items, list) else items)
     sets = kind in ("criterion", "continuity", "row_continuity")
     if sets and plain and (which == "published" or not tex):
@@ -269,8 +238,7 @@ def shown(claim: dict[str, Any], which: str, cert: dict | None) -> str:
         if typeset is not None:
             return T.math(typeset)
     if tex:
-        items = tex_items(tex)
-        return T.math(tex if items is None else labelled(items, kind, cert))
+        return T.math(tex)
     if plain:
         typeset = T.grammar_tex(plain, sets)
         if typeset is not None and kind in LABELS and typeset.startswith("[") \

@@ -74,9 +74,11 @@ def end(value: sympy.Expr, closed: bool, name: str = "x") -> dict[str, Any]:
                 "closed": False}
     decimal = f"{float(sympy.N(value, 30)):.10g}"
     if value.is_Rational:
-        return {"exact": str(value), "decimal": decimal, "closed": closed}
+        return {"exact": str(value), "decimal": decimal, "closed": closed,
+                "poly": [-int(value.p), int(value.q)], "interval": [str(value), str(value)]}
     x = sympy.Symbol(name)
     minimal = sympy.Poly(sympy.minimal_polynomial(value, x), x)
     lo, hi = next((a, b) for (a, b), _ in minimal.intervals() if a <= value <= b)
     text = sympy.sstr(minimal.as_expr(), order="lex").replace("**", "^")
-    return {"exact": f"the root of {text} in [{lo}, {hi}]", "decimal": decimal, "closed": closed}
+    return {"exact": f"the root of {text} in [{lo}, {hi}]", "decimal": decimal, "closed": closed,
+            "poly": [int(c) for c in reversed(minimal.all_coeffs())], "interval": [str(lo), str(hi)]}

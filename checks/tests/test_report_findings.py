@@ -17,17 +17,23 @@ def claim(cid: str, verdict: str, **extra: Any) -> dict[str, Any]:
     return {**base, **extra}
 
 
-def end(exact: str, decimal: str, closed: bool = False) -> dict[str, Any]:
-    return {"exact": exact, "decimal": decimal, "closed": closed}
+def end(exact: str, decimal: str, closed: bool = False, poly: list[int] | None = None,
+        interval: list[str] | None = None) -> dict[str, Any]:
+    """An end as the checker writes it; a rational's ``poly`` and ``interval`` follow from it."""
+    if poly is None and decimal not in ("inf", "-inf"):
+        num, _, den = exact.partition("/")
+        poly, interval = [-int(num), int(den or 1)], [exact, exact]
+    return {"exact": exact, "decimal": decimal, "closed": closed,
+            **({"poly": poly, "interval": interval} if poly else {})}
 
 
+THETA_STAR = ("the root of 32*theta^3 + 4*theta - 1 in [0, 1/2]", "0.1927292500", [-1, 4, 0, 32],
+              ["0", "1/2"])
 TRUTH = {"level": 1, "parameter": "theta",
          "holds": [{"lo": end("0", "0"), "hi": end("1/8", "0.125", True)}],
-         "fails": [{"lo": end("the root of 32*theta**3 + 4*theta - 1 in [0, 1/2]",
-                              "0.1927292500"), "hi": end("oo", "inf")}],
+         "fails": [{"lo": end(*THETA_STAR[:2], False, *THETA_STAR[2:]), "hi": end("oo", "inf")}],
          "undecided": [{"lo": end("1/8", "0.125"),
-                        "hi": end("the root of 32*theta**3 + 4*theta - 1 in [0, 1/2]",
-                                  "0.1927292500", True)}]}
+                        "hi": end(*THETA_STAR[:2], True, *THETA_STAR[2:])}]}
 
 
 def data(*claims: dict[str, Any]) -> dict[str, Any]:
@@ -45,7 +51,8 @@ def test_truth_ends_are_typeset_in_words_with_their_decimal() -> None:
 
 
 def test_a_truth_end_outside_the_grammar_is_an_error_naming_it() -> None:
-    bad = {**TRUTH, "holds": [{"lo": end("sqrt(2)/7", "0.2"), "hi": end("1", "1")}]}
+    bad = {**TRUTH, "holds": [{"lo": {"exact": "sqrt(2)/7", "decimal": "0.2", "closed": False},
+                               "hi": end("1", "1")}]}
     try:
         E.from_truth(bad)
     except ValueError as e:

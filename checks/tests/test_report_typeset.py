@@ -95,9 +95,37 @@ def test_claims_are_placed_in_the_papers_sections_in_order() -> None:
 
 def test_checker_lists_are_labelled_by_kind() -> None:
     claim = {"kind": "factorization", "published_tex": r"[3,\allowbreak \frac{1}{8},\allowbreak z^{4}]",
-             "published": "[3, 1/8, z**4]"}
+             "published": "[3, 1/8, z**4]", "published_value": [
+                 3, {"rational": "1/8"}, {"polynomial": {"var": "z", "coeffs": ["0", "0", "0", "0", "1"]}}]}
     shown = V.shown(claim, "published", None)
     assert "k = 3" in shown and r"d_{3}(z) = z^{4}" in shown
+
+
+def test_a_published_list_comes_from_the_structured_value_not_from_its_latex() -> None:
+    """The LaTeX is never split at its separators: without ``published_value`` a list in
+    ``published_tex`` is shown whole, with it the items are the value's."""
+    claim = {"kind": "factorization", "published_tex": r"[3,\allowbreak \frac{1}{8},\allowbreak z^{4}]",
+             "published": "[3, 1/8, z**4]"}
+    assert "k = " not in V.shown(claim, "published", None)
+    claim["published_value"] = [5, {"rational": "1/32"}, {"expr": "w", "tex": "w"}]
+    assert V.shown(claim, "published", None).replace(r"\allowbreak ", "") \
+        == r"$k = 5,\ a^{-k} = \frac{1}{32},\ d_{5}(z) = w$"
+
+
+def test_truth_ends_are_read_from_poly_and_interval_not_from_exact() -> None:
+    from subdivcheck import report_exact as E
+    end = {"exact": "not read", "decimal": "0.19", "closed": False, "poly": [-1, 4, 0, 32],
+           "interval": ["0", "1/2"]}
+    tex = E.truth_end(end, "theta").tex
+    assert r"32\theta^{3} + 4\theta - 1" in tex and "0.1927292" in tex
+    assert E.truth_end({**end, "poly": [-1, 3], "interval": ["1/3", "1/3"]}, "t").tex == r"\frac{1}{3}"
+
+
+def test_published_expressions_are_read_by_the_grammar_parser() -> None:
+    """``report_tex`` has no parser of its own: what ``subdivcheck.expr`` refuses is not typeset."""
+    assert T.grammar_tex("a(z) = sum a_n z^n") is None  # not the grammar
+    assert T.grammar_tex("Eq(alpha1, -1/2)") is None  # sympy's form: the structured value is used
+    assert T.grammar_tex("alpha1 + 4*alpha2 = -A2/4") == r"\alpha_{1} + 4 \alpha_{2} = -\frac{A_{2}}{4}"
 
 
 def test_a_printed_root_is_typeset_from_its_polynomial_when_the_interval_isolates_it() -> None:
@@ -172,7 +200,8 @@ def test_region_hook_is_called_only_for_claims_with_a_region(monkeypatch: pytest
 
 def test_window_orders_in_words() -> None:
     claim = {"id": "p:w", "kind": "windows", "published": "[[6, 5], True]",
-             "published_tex": r"[[6,\allowbreak 5],\allowbreak \text{True}]"}
+             "published_tex": r"[[6,\allowbreak 5],\allowbreak \text{True}]",
+             "published_value": [[6, 5], True]}
     shown = V.shown(claim, "published", None).replace(r"\allowbreak ", "")
     assert shown == r"$\text{orders } 6, 5:\ \text{invariant}$"
 

@@ -22,7 +22,11 @@ def test_sets_polynomials_and_expressions_are_structured() -> None:
     assert value["set"][0]["lo"] == {"exact": "-oo", "decimal": "-inf", "closed": False}
     assert lo["exact"].startswith("the root of 32*theta^3 + 4*theta - 1 in [") and not lo["closed"]
     assert lo["decimal"] == "0.1927292493"  # bisection of 32t^3 + 4t - 1 on [0, 1]
-    assert value["set"][1]["hi"] == {"exact": "1/4", "decimal": "0.25", "closed": True}
+    assert lo["poly"] == [-1, 4, 0, 32]  # the integer minimal polynomial, ascending
+    a, b = (Fraction(v) for v in lo["interval"])
+    assert a <= Fraction(1927, 10000) <= b and 32 * a**3 + 4 * a - 1 <= 0 <= 32 * b**3 + 4 * b - 1
+    assert value["set"][1]["hi"] == {"exact": "1/4", "decimal": "0.25", "closed": True,
+                                     "poly": [-1, 4], "interval": ["1/4", "1/4"]}
     x = sympy.Symbol("x")
     assert structured([x**2 - sympy.Rational(1, 2), 3, sympy.true]) == [
         {"polynomial": {"var": "x", "coeffs": ["-1/2", "0", "1"]}}, 3, True]
@@ -36,8 +40,10 @@ def test_the_report_typesets_each_form_from_its_structure() -> None:
     assert V.structured_tex({"rational": "-3/8"}) == r"-\frac{3}{8}"
     assert V.structured_tex({"polynomial": {"var": "alpha2", "coeffs": ["5/243", "-1"]}}) \
         == r"-\alpha_{2} + \frac{5}{243}"
-    assert V.structured_tex({"set": [{"lo": {"exact": "0", "decimal": "0", "closed": False},
-                                      "hi": {"exact": "1/4", "decimal": "0.25", "closed": True}}]},
+    assert V.structured_tex({"set": [{"lo": {"exact": "0", "decimal": "0", "closed": False,
+                                             "poly": [0, 1], "interval": ["0", "0"]},
+                                      "hi": {"exact": "1/4", "decimal": "0.25", "closed": True,
+                                             "poly": [-1, 4], "interval": ["1/4", "1/4"]}}]},
                             "theta") == r"(0, \frac{1}{4}]"
     assert V.structured_tex({"equation": [{"expr": "A1", "tex": "A_{1}"}, 0]}) == "A_{1} = 0"
     claim = {"kind": "criterion_endpoint", "derived": [

@@ -501,11 +501,13 @@ def _end_json(end: End, sign: int, name: str) -> dict:
     if isinstance(value, Algebraic) and value.rational is not None:
         value = _frac(value.rational)
     if isinstance(value, Fraction):
-        return {"exact": str(value), "decimal": f"{float(value):.10g}", "closed": closed}
+        return {"exact": str(value), "decimal": f"{float(value):.10g}", "closed": closed,
+                "poly": [-value.numerator, value.denominator], "interval": [str(value), str(value)]}
     lo, hi = Number(value).enclosure(16)
     text = integer_text(value.poly, name, "^")
     return {"exact": f"the root of {text} in [{value.lo}, {value.hi}]", "decimal": f"{float((lo + hi) / 2):.10g}",
-            "closed": closed}
+            "closed": closed, "poly": [int(c) for c in value.poly.numer().coeffs()],
+            "interval": [str(value.lo), str(value.hi)]}
 
 
 def truth(facts: dict, parts: list[tuple[Fraction, Fraction]], name: str, necessary: bool) -> dict:
