@@ -130,11 +130,55 @@ def _root_prose(s: str) -> tuple[int, int, str] | None:
     return None
 
 
+# A formula of the prose: numbers, one-letter names (with digits: A0, alpha2), Greek names,
+# the grammar's functions before "(", operators and brackets.
+FORMULA_TOKEN = re.compile(r"\d+(?![\d.])|(?:%s)\d*(?![A-Za-z])|(?:sqrt|root|binom)(?=\()"
+                           r"|[A-Za-z]\d*(?![A-Za-z])|\*\*|[-+*/^()=<>]|(?<= )\|(?= )" % "|".join(GREEK))
+FORMULA_OPERATOR = re.compile(r"[-+*/^=<>|]")
+
+
+def _prose_formula(s: str) -> tuple[int, int, str] | None:
+    """The first formula of the prose that the grammar's parser reads (the longest from the
+    leftmost start: ``(1-z)^4 | S - 2``, ``N-k-1``, ``A0 - 2 = 0``): (start, end, math), or None.
+    A piece glued to a word, a script or a decimal point is not one."""
+    tokens: list[tuple[int, int] | None] = []
+    pos = 0
+    while pos < len(s):
+        if s[pos].isspace():
+            pos += 1
+            continue
+        t = FORMULA_TOKEN.match(s, pos)
+        if t:
+            tokens.append((t.start(), t.end()))
+            pos = t.end()
+        else:  # a word, or one other character, ends a formula
+            tokens.append(None)
+            pos = re.compile(r"\w+|.").match(s, pos).end()
+    for i, first in enumerate(tokens):
+        before = s[max(0, first[0] - 2):first[0]] if first else ""
+        if first is None or not re.search(r"(?:^|\s)[(\[{]?$", before):
+            continue  # glued to a word, a script, a decimal point, an operator, or an argument
+        run = next((j for j in range(i, len(tokens)) if tokens[j] is None), len(tokens))
+        for j in range(run, i, -1):
+            start, end = first[0], tokens[j - 1][1]
+            piece, after = s[start:end], s[end:end + 2]
+            if re.match(r"[\w^_(]|\.\d", after) or not FORMULA_OPERATOR.search(piece) \
+                    or piece.count("(") != piece.count(")") or not re.search(r"\w", piece):
+                continue
+            typeset = expression_tex(piece.replace(" | ", " \u2223 "))
+            if typeset is not None:  # plain brackets: a long formula breaks at its operators
+                typeset = re.sub(r"\\(?:left|right)(?=[()])", "", typeset)
+                wrapped = piece.startswith("(") and _closing(piece, 1) == len(piece) - 1
+                return start, end, f"({typeset})" if wrapped else typeset
+    return None
+
+
 def text(s: str) -> str:
-    """Plain text as LaTeX: specials escaped, Greek names, simple scripts (``x^2``, ``x**2``,
-    ``z^{j/2}``, ``m_(ai+l)``, ``A0`` as A_0), sums and ``ceil``, ``sqrt``, ``log_2`` set in math;
-    the checker's algebraic numbers as "the real root approx x of p"."""
-    root = _root_prose(s)
+    """Plain text as LaTeX: specials escaped, Greek names, formulas the grammar reads
+    (``(1-z)^4 | S - 2``, ``32*theta**3 + 4*theta - 1``) and simple scripts (``x^2``,
+    ``z^{j/2}``, ``m_(ai+l)``, ``A0`` as A_0), sums and ``ceil``, ``sqrt``, ``log_2`` set in
+    math; the checker's algebraic numbers as "the real root approx x of p"."""
+    root = _root_prose(s) or _prose_formula(s)
     if root:
         start, end, tex_ = root
         return spaced(s[:start]) + rf"\({tex_}\)" + spaced(s[end:])
@@ -621,7 +665,7 @@ def interval_set(components: Iterable[tuple[str, str | None, str | None, str]]) 
 # ``**`` is its ``^``) and typeset from the tree. Nothing is evaluated.
 PRECEDENCE = {"add": 1, "sub": 1, "neg": 2, "mul": 3, "div": 4, "pow": 5, "num": 6, "sym": 6,
               "call": 6}
-RELATIONS = {"<=": r"\le", ">=": r"\ge", "=": "=", "<": "<", ">": ">"}
+RELATIONS = {"<=": r"\le", ">=": r"\ge", "=": "=", "<": "<", ">": ">", "\u2223": r"\mid"}
 
 
 def parse_display(s: str) -> X.Node | None:
@@ -678,7 +722,7 @@ def node_tex(node: X.Node, parent: int = 0) -> str:
     if op == "div":
         out = r"\frac{%s}{%s}" % (node_tex(args[0]), node_tex(args[1]))
     elif op == "pow":
-        out = "%s^{%s}" % (node_tex(args[0], 5), node_tex(args[1]))
+        out = "%s^{%s}" % (node_tex(args[0], 6), node_tex(args[1]))
     elif op == "neg":
         out = "-" + node_tex(args[0], 2)
     elif op == "mul":
@@ -765,7 +809,7 @@ def call_tex(node: X.Node) -> str:
 
 def expression_tex(value: str) -> str | None:
     """An expression, or a relation ``lhs = rhs`` (``<``, ``<=``, ...) of two, as math, or None."""
-    sides = re.split(r"\s*(<=|>=|=|<|>)\s*", value)
+    sides = re.split(r"\s*(<=|>=|=|<|>|\u2223)\s*", value)
     nodes = [parse_display(side) for side in sides[::2]]
     if None in nodes:
         return None

@@ -165,7 +165,7 @@ def test_a_printed_text_with_words_typesets_each_formula_clause() -> None:
 
 def test_checker_prose_in_words_and_formulas() -> None:
     assert T.text("1 instance(s), 2 eigenvalue(s)") == "1 instance, 2 eigenvalues"
-    assert T.text("root of 32*theta**3 - 1") == r"root of 32 \(\theta^{3}\) - 1"
+    assert T.text("root of 32*theta**3 - 1") == r"root of \(32 \theta^{3} - 1\)"
     assert T.text("rho(Dbar_k) < 1") == r"\(\rho\)(\(\bar D_k\)) \textless{} 1"
     assert T.text("a^-k") == r"\(a^{-k}\)"
 
@@ -206,6 +206,15 @@ def test_window_orders_in_words() -> None:
     assert shown == r"$\text{orders } 6, 5:\ \text{invariant}$"
 
 
+def test_formulas_of_the_prose_are_read_by_the_grammar_parser() -> None:
+    assert T.text("equivalence with (1-z)^4 | S - 2 for i >= 3") == \
+        r"equivalence with \((1 - z)^{4} \mid S - 2\)  for \(i \ge 3\)"
+    assert T.text("[A0 - 2 = 0, 3*A2 + A3 = 0]") == r"[\(A_{0} - 2 = 0\), \(3 A_{2} + A_{3} = 0\)]"
+    assert T.text("of order N-k-1 here") == r"of order \(N - k - 1\) here"
+    for glued in ("the level-1 difference", "x = 0.5", "see sec2.2.dyn_c1"):
+        assert r"\(" not in T.text(glued)
+
+
 def test_a_label_of_stars_is_not_a_power() -> None:
     assert T.text("condition (**) on m") == "condition (**) on m"
 
@@ -218,10 +227,12 @@ def test_the_checkers_prose_sets_its_formulas_in_math() -> None:
     """Scripts in brackets and braces, orders and derivatives, indexed capitals, functions and
     sums of the checker's notes come out as mathematics, never as raw ASCII."""
     assert T.text("a m_i^(k) = m_(i-a+1)^(k+1)") == r"a \(m_{i}^{(k)}\) = \(m_{i-a+1}^{(k+1)}\)"
-    assert T.text("a^(5)(1) and z^(a-1)") == r"\(a^{(5)}\)(1) and \(z^{a-1}\)"
-    assert T.text("-6 A0 M2") == r"\(-\)6 \(A_{0}\) \(M_{2}\)"  # a minus sign, not a hyphen
+    assert T.text("a^(5)(1) and z^(a-1)") == r"\(a^{(5)}\)(1) and \(z^{a - 1}\)"
+    assert T.text("-6 A0 M2") == r"\(-6\) \(A_{0}\) \(M_{2}\)"  # a minus sign, not a hyphen
     assert T.text("N = ceil(w/(a-1))") == r"N = \(\lceil w/(a-1)\rceil\)"
-    assert T.text("(-3 + sqrt(21))/128") == r"(\(-\)3 + \(\sqrt{21}\))/128"
+    assert T.text("(-3 + sqrt(21))/128") == r"\(\frac{-3 + \sqrt{21}}{128}\)"
+    assert T.text("(z^(a-1))^(k+1)") == r"\((z^{a - 1})^{k + 1}\)"
+    assert T.text("x (and (z - 1))") == r"x (and \((z - 1)\))"
     assert T.text("prod_(i<=k) x") == r"\(\prod_{i\le k}\) x"
     assert T.text("Hoelder exponent -log_2 JSR") == r"Hölder exponent -\(\log_{2}\) JSR"
     assert T.text("see sec2.2.dyn_c1") == r"see sec2.2.dyn\_c1"  # identifiers stay text
