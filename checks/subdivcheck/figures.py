@@ -35,7 +35,7 @@ from . import report_tex as T
 SAMPLES = 200  # parameter samples per eigenvalue figure (between this and twice)
 JSR_SAMPLES = 100  # parameter samples per lower-bound curve
 MAX_WORDS = 3  # refuting products drawn per level
-LIMIT_POINTS = 4000  # at least this many points of the last subdivision level
+LIMIT_POINTS = 20000  # at least this many points of the last subdivision level
 DRAWN_POINTS = 400  # at most this many drawn per limit-function curve
 LEVEL_COLORS = ("lvl0", "lvl1", "lvl2", "lvl3", "lvl4", "lvl5")
 
@@ -119,9 +119,16 @@ def threshold_tex(a: int, j: int) -> str:
     return "1" if j == 0 else rf"\frac{{1}}{{{a ** j}}}" if a ** j < 1000 else rf"{a}^{{-{j}}}"
 
 
-def cert_names(paths: list[str | None]) -> str:
+def cert_names(paths: list[str | None], most: int = 3) -> str:
+    """The certificates a figure is drawn from: up to ``most`` by name, else their number and
+    folder (each file is named by its claim's place)."""
     names = sorted({(p or "").removeprefix("proofs/") for p in paths if p})
-    return ", ".join(T.code(n) for n in names)
+    if len(names) <= most:
+        return ", ".join(T.code(n) for n in names)
+    folders = sorted({n.rpartition("/")[0] for n in names})
+    return (f"the {len(names)} files of the claims drawn, in "
+            + " and ".join(T.code(f"proofs/{f}/") for f in folders)
+            + " (each named by its claim's place)")
 
 
 def plot_range(marks: list[float], margin: float = 0.18) -> tuple[float, float]:
@@ -440,20 +447,29 @@ def limit_values(low: int, mask: list[Fraction], a: int) -> tuple[int, int, list
     return level, first, values
 
 
+def derivative_points(level: int, first: int, values: list[float], a: int, order: int
+                      ) -> list[tuple[float, float]]:
+    """The divided differences of order ``order`` of the limit values at ``(first + i)/a^level``,
+    with a step ``h`` of about 1/(2 DRAWN_POINTS) of the support: ``Delta_h^order phi / h^order``
+    at the middle of each stencil. A step coarser than the last level's keeps the curve readable
+    (at the finest step the differences of a Hoelder-continuous derivative are mostly noise)."""
+    lag = max(1, len(values) // (2 * DRAWN_POINTS))
+    diffs = values
+    for _ in range(order):
+        diffs = [y - x for x, y in zip(diffs, diffs[lag:])]
+    scale = (float(a) ** level / lag) ** order
+    return [((first + i + order * lag / 2) / a ** level, d * scale)
+            for i, d in enumerate(diffs)][::lag]
+
+
 def limit_figure(paper: str, row: dict[str, Any], index: int) -> Figure:
     """One row of panels for a scheme at one parameter value: phi and its derivatives."""
     tables, panels = {}, []
     a, level_first_values = row["arity"], limit_values(row["low"], row["coeffs"], row["arity"])
     level, first, values = level_first_values
     for order in range(row["order"] + 1):
-        diffs = values
-        for _ in range(order):
-            diffs = [y - x for x, y in zip(diffs, diffs[1:])]
-        scale = float(a) ** (order * level)
-        step = max(1, len(diffs) // DRAWN_POINTS)
         fname = f"{paper}-limit{index}-{order}.dat"
-        pts = [((first + i + order / 2) / a ** level, d * scale) for i, d in enumerate(diffs)]
-        pts = pts[::step]
+        pts = derivative_points(level, first, values, a, order)
         span = (max(y for _, y in pts) - min(y for _, y in pts)) or 1.0
         tables[fname] = table(simplify(pts, pts[-1][0] - pts[0][0], span, tol=0.002))
         title = r"\varphi" + "'" * order if order < 4 else rf"\varphi^{{({order})}}"
@@ -542,10 +558,12 @@ def round_inside(lo: float, hi: float) -> Fraction:
     return Fraction(mid).limit_denominator(10**12)
 
 
-def failure_values(claim: dict[str, Any], cert: dict[str, Any]) -> tuple[Fraction, Fraction] | None:
+def failure_values(claim: dict[str, Any], cert: dict[str, Any], specials: list[Fraction]
+                   ) -> tuple[Fraction, Fraction] | None:
     """For a refuted continuity claim: a parameter inside the printed range where ``C^k`` is
-    certified to fail (in the widest such cell), and one where ``C^k`` is certified (both short
-    decimals)."""
+    certified to fail (in the widest such cell, a short decimal), and one where ``C^k`` is
+    certified: the first special value (the paper's remarks) certified, where the scheme is
+    smoothest, else the middle of the widest certified piece."""
     b = bounds(claim, cert)
     printed = C.published_bounds(claim.get("published")) or []
     overlaps = []  # the refuted cells' parts inside the printed range; the widest is drawn
@@ -559,8 +577,9 @@ def failure_values(claim: dict[str, Any], cert: dict[str, Any]) -> tuple[Fractio
     if not overlaps or not pieces:
         return None
     bad = round_inside(*max(overlaps)[1:])
+    special = next((v for v in specials if any(lo <= v <= hi for lo, hi in pieces)), None)
     lo, hi = max(pieces, key=lambda p: p[1] - p[0])
-    return bad, round_inside(lo, hi)
+    return bad, special if special is not None else round_inside(lo, hi)
 
 
 def failure_figure(paper: str, claim: dict[str, Any], cert: dict[str, Any],
@@ -573,13 +592,7 @@ def failure_figure(paper: str, claim: dict[str, Any], cert: dict[str, Any],
     tables, panels = {}, []
     for tag, v, verdict in (("good", good, "certified"), ("bad", bad, "refuted")):
         mask = [C.evaluate(r, v) for r in coeffs]
-        level, first, vals = limit_values(low, mask, a)
-        diffs = vals
-        for _ in range(k):
-            diffs = [y - x for x, y in zip(diffs, diffs[1:])]
-        scale = float(a) ** (k * level)
-        pts = [((first + i + k / 2) / a ** level, d * scale) for i, d in enumerate(diffs)]
-        pts = pts[::max(1, len(pts) // (4 * DRAWN_POINTS))]
+        pts = derivative_points(*limit_values(low, mask, a), a, k)
         span = (max(y for _, y in pts) - min(y for _, y in pts)) or 1.0
         fname = f"{paper}-fail-{place_name(claim['id'])}-{tag}.dat"
         tables[fname] = table(simplify(pts, pts[-1][0] - pts[0][0], span, tol=0.0005))
@@ -609,11 +622,11 @@ def slash(v: Fraction) -> str:
 
 
 def decimal_tex(v: Fraction) -> str:
-    """A short decimal as such (0.22), any other rational as a fraction."""
+    """A short decimal (at most 4 digits) as such (0.22), any other rational as a fraction."""
     d = v.denominator
     while d % 2 == 0 or d % 5 == 0:
         d //= 2 if d % 2 == 0 else 5
-    if d != 1 or v.denominator == 1:
+    if d != 1 or v.denominator == 1 or 10 ** 4 % v.denominator:
         return slash(v)
     places = next(p for p in range(1, 40) if 10 ** p % v.denominator == 0)
     return f"{float(v):.{places}f}"
@@ -915,7 +928,7 @@ def make(data: dict[str, Any], certs: dict[str, dict[str, Any]]) -> tuple[list[F
                 if claims[cid]["verdict"] != "refuted":
                     continue
                 try:
-                    values = failure_values(claims[cid], certs[cid])
+                    values = failure_values(claims[cid], certs[cid], specials)
                     if values:
                         figures.append(failure_figure(paper, claims[cid], certs[cid], values))
                 except unexpected as e:

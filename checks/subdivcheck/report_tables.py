@@ -30,6 +30,25 @@ def place(claim_id: str) -> str:
     return claim_id.split(":", 1)[1] if ":" in claim_id else claim_id
 
 
+# A claim named in prose: "huang2006:sec1.1.stencil_sums", or a place after "claim(s) ".
+CLAIM_NAME = re.compile(r"\b(?:([A-Za-z0-9_]+):|(claims? ))([a-z][\w.]*\w)")
+
+
+def linked(s: str, paper: str, known: set[str] | frozenset[str]) -> str:
+    """Prose as LaTeX (:func:`report_tex.text`) with each claim it names, if a claim of the
+    verdicts, set as its place in the tables, linked to its row."""
+    out, last = [], 0
+    for m in CLAIM_NAME.finditer(s):
+        full = (m[1] or paper) + ":" + m[3]
+        if full not in known:
+            continue
+        name = m[3] if full.startswith(paper + ":") else full
+        out += [T.spaced(s[last:m.start()]) + (m[2] or ""),
+                rf"\hyperlink{{{anchor(full)}}}{{{T.code(name)}}}"]
+        last = m.end()
+    return "".join(out) + T.spaced(s[last:]) if out else T.text(s)
+
+
 def natural(s: str) -> list[Any]:
     """Sort key: numbers inside the id by value (thm3.10 after thm3.9)."""
     return [(0, int(p), "") if p.isdigit() else (1, 0, p) for p in re.split(r"(\d+)", s) if p]
@@ -147,7 +166,8 @@ EQUIVALENT = ("proof", "base_symbol")
 
 
 def claim_rows(claims: list[dict[str, Any]], certs: dict[str, dict], notes: dict[str, str],
-               figure_refs: dict[str, list[str]], in_paper: str) -> str:
+               figure_refs: dict[str, list[str]], in_paper: str,
+               known: set[str] | frozenset[str] = frozenset()) -> str:
     """The table of claims: id and location, published, derived, verdict, certificate; then a
     full-width line with the statement, the text as printed, the checker's note and links."""
     lines = [r"{\small",
@@ -171,9 +191,9 @@ def claim_rows(claims: list[dict[str, Any]], certs: dict[str, dict], notes: dict
         if c["printed"]:
             detail.append(r"\emph{Printed:} " + printed_tex(c, cert))
         if c["note"]:
-            detail.append(r"\emph{Checker:} " + T.text(T.scheme_words(c["note"])))
+            detail.append(r"\emph{Checker:} " + linked(T.scheme_words(c["note"]), in_paper, known))
         if c.get("transcriber_note"):
-            detail.append(r"\emph{Transcriber:} " + T.text(c["transcriber_note"]))
+            detail.append(r"\emph{Transcriber:} " + linked(c["transcriber_note"], in_paper, known))
         links = [rf"\hyperlink{{note.{anchor(c['id'])}}}{{note below}}"] if c["id"] in notes \
             else []
         links += [rf"Figure~\ref{{{label}}}" for label in figure_refs.get(c["id"], [])]
@@ -257,7 +277,7 @@ def paper_tex(paper: dict[str, Any], claims: list[dict[str, Any]], certs: dict[s
             if i not in after and i != len(s.claims) - 1:
                 continue
             chunk = s.claims[start:i + 1]
-            lines.append(claim_rows(chunk, certs, notes, figure_refs, pid))
+            lines.append(claim_rows(chunk, certs, notes, figure_refs, pid, known))
             for c in chunk:
                 if c["id"] in notes:
                     lines += [rf"\paragraph{{Note on \claimref{{{c['id']}}}.}}"

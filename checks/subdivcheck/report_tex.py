@@ -163,8 +163,9 @@ def _prose_formula(s: str) -> tuple[int, int, str] | None:
             start, end = first[0], tokens[j - 1][1]
             piece, after = s[start:end], s[end:end + 2]
             if re.match(r"[\w^_(]|\.\d", after) or not FORMULA_OPERATOR.search(piece) \
-                    or piece.count("(") != piece.count(")") or not re.search(r"\w", piece):
-                continue
+                    or piece.count("(") != piece.count(")") or not re.search(r"\w", piece) \
+                    or re.search(r"(?<![A-Za-z])[mS]\^\(|\^\([^()]*\)\(", piece):
+                continue  # (an order or a derivative, m^(k), a^(5)(1): a script of the prose)
             typeset = expression_tex(piece.replace(" | ", " \u2223 "))
             if typeset is not None:  # plain brackets: a long formula breaks at its operators
                 typeset = re.sub(r"\\(?:left|right)(?=[()])", "", typeset)

@@ -251,3 +251,26 @@ def test_an_undecided_gap_is_rounded_outwards_so_its_ends_stay_ordered() -> None
     assert gap.endswith(", -1.985)")  # not -1.986, which would lie left of the root
     assert E.compact_tex([E.Span(E.End(rational.tex, rational.value, True), None)]) == \
         r"[-1.985, \infty)"  # a certified piece: rounded inwards, meeting the gap
+
+
+def test_a_claim_named_in_a_note_links_to_its_row() -> None:
+    known = {"p:sec1.sums", "q:thm1"}
+    tex = R.linked("See p:sec1.sums and claim thm2 and q:thm1.", "p", known)
+    assert rf"\hyperlink{{{R.anchor('p:sec1.sums')}}}" in tex and "p:sec1" not in tex
+    assert rf"\hyperlink{{{R.anchor('q:thm1')}}}" in tex  # another paper's: named in full
+    assert "claim thm2" in tex  # no such claim: left as text
+
+
+def test_derivative_panels_are_divided_differences_at_a_coarser_step() -> None:
+    level, first = 10, -3 * 2**10
+    values = [((first + i) / 2**level) ** 3 for i in range(6 * 2**10 + 1)]  # x^3 on [-3, 3]
+    pts = F.derivative_points(level, first, values, 2, 2)
+    assert len(pts) <= 3 * F.DRAWN_POINTS
+    assert all(abs(y - 6 * x) < 1e-6 for x, y in pts)  # (x^3)'' = 6x at each stencil's middle
+
+
+def test_many_certificates_are_named_by_their_folder() -> None:
+    few = F.cert_names(["proofs/p/a.json", "proofs/p/b.json"])
+    assert "a.json" in few.replace(r"\allowbreak{}", "")
+    many = F.cert_names([f"proofs/p/c{i}.json" for i in range(40)]).replace(r"\allowbreak{}", "")
+    assert "the 40 files" in many and "proofs/p/" in many and "c7.json" not in many
