@@ -734,8 +734,8 @@ def overview_axis(rows: dict[int, list[Lane]], name: str, specials: list[Fractio
 
 OVERVIEW_LEGEND = (r"\textcolor{black}{$\vdash\!\dashv$} printed range \quad "
                    r"\textcolor{lvl0}{\rule[0.5ex]{1.2em}{1.2pt}} Huang's criterion holds \quad "
-                   r"\textcolor{lvl1}{\rule[0.3ex]{1.2em}{3pt}} certified $C^k$ \quad "
-                   r"\textcolor{black!55}{\rule[0.3ex]{1.2em}{3pt}} certified not $C^k$ \quad "
+                   r"\textcolor{lvl1!55}{\rule[0.3ex]{1.2em}{3pt}} certified $C^k$ \quad "
+                   r"\textcolor{black!28}{\rule[0.3ex]{1.2em}{3pt}} certified not $C^k$ \quad "
                    r"\textcolor{black!50}{- $\cdot$ -} special value")
 
 
@@ -859,8 +859,8 @@ def rows_figure(paper: str, items: list[tuple[dict[str, Any], dict[str, Any]]]) 
                       axis.replace("overviewaxis,", r"overviewaxis, width=0.5\textwidth, "
                                    r"anchor=north west, at={(0,0)},", 1), r"\end{scope}"]
         top += max(h for _, h in pair) + 1.2
-    legend = (r"\textcolor{lvl1}{\rule[0.3ex]{1.2em}{3pt}} certified $C^k$ \quad "
-              r"\textcolor{black!55}{\rule[0.3ex]{1.2em}{3pt}} certified not $C^k$")
+    legend = (r"\textcolor{lvl1!55}{\rule[0.3ex]{1.2em}{3pt}} certified $C^k$ \quad "
+              r"\textcolor{black!28}{\rule[0.3ex]{1.2em}{3pt}} certified not $C^k$")
     parts += [rf"\node[legend below, anchor=north] at (current bounding box.south) "
               rf"{{{legend}}};", r"\end{tikzpicture}"]
     caption = ("The rows of Sun and Qi's tables with one free parameter, which the paper calls "

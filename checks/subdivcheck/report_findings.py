@@ -77,9 +77,14 @@ def conclusion(note: str | None) -> str:
 # ------------------------------------------------------------------ key findings
 
 def grouped(claims: list[dict[str, Any]]) -> str:
-    """Links to several claims by their locations, comma-separated, with their number."""
-    return (", ".join(link(c, T.text(location_head(c))) for c in claims)
-            + f" ({len(claims)} claim{'s' if len(claims) > 1 else ''})")
+    """Links to several claims by their locations, with their number; a first part common to
+    all locations is said once ("Section 4: Table 1, row 2; Table 1, row 3 (2 claims)")."""
+    heads = [location_head(c) for c in claims]
+    first = {h.split(", ", 1)[0] for h in heads}
+    common = len(claims) > 1 and len(first) == 1 and all(", " in h for h in heads)
+    links = [link(c, T.text(h.split(", ", 1)[1] if common else h)) for c, h in zip(claims, heads)]
+    return ((T.text(first.pop()) + ": " + "; ".join(links)) if common else ", ".join(links)) \
+        + f" ({len(claims)} claim{'s' if len(claims) > 1 else ''})"
 
 
 def reason(claim: dict[str, Any]) -> str:

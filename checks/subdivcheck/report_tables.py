@@ -30,8 +30,8 @@ def place(claim_id: str) -> str:
     return claim_id.split(":", 1)[1] if ":" in claim_id else claim_id
 
 
-# A claim named in prose: "huang2006:sec1.1.stencil_sums", or a place after "claim(s) ".
-CLAIM_NAME = re.compile(r"\b(?:([A-Za-z0-9_]+):|(claims? ))([a-z][\w.]*\w)")
+# A claim named in prose: "huang2006:sec1.1.stencil_sums", or its place ("thm1.only_if").
+CLAIM_NAME = re.compile(r"(?<![\w.:/])(?:([A-Za-z0-9_]+):)?([a-z][\w.]*\w)")
 
 
 def linked(s: str, paper: str, known: set[str] | frozenset[str]) -> str:
@@ -39,12 +39,11 @@ def linked(s: str, paper: str, known: set[str] | frozenset[str]) -> str:
     verdicts, set as its place in the tables, linked to its row."""
     out, last = [], 0
     for m in CLAIM_NAME.finditer(s):
-        full = (m[1] or paper) + ":" + m[3]
-        if full not in known:
+        full = (m[1] or paper) + ":" + m[2]
+        if full not in known or not (m[1] or re.search(r"[\d.]", m[2])):
             continue
-        name = m[3] if full.startswith(paper + ":") else full
-        out += [T.spaced(s[last:m.start()]) + (m[2] or ""),
-                rf"\hyperlink{{{anchor(full)}}}{{{T.code(name)}}}"]
+        name = m[2] if full.startswith(paper + ":") else full
+        out += [T.spaced(s[last:m.start()]), rf"\hyperlink{{{anchor(full)}}}{{{T.code(name)}}}"]
         last = m.end()
     return "".join(out) + T.spaced(s[last:]) if out else T.text(s)
 
@@ -187,7 +186,7 @@ def claim_rows(claims: list[dict[str, Any]], certs: dict[str, dict], notes: dict
             and c["kind"] not in EQUIVALENT)
         if equal and c["derived"] is not None:
             derived = r"\emph{as published}"
-        detail = [T.text(c["statement"])]
+        detail = [linked(c["statement"], in_paper, known)]
         if c["printed"]:
             detail.append(r"\emph{Printed:} " + printed_tex(c, cert))
         if c["note"]:

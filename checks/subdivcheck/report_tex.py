@@ -166,7 +166,8 @@ def _prose_formula(s: str) -> tuple[int, int, str] | None:
                     or piece.count("(") != piece.count(")") or not re.search(r"\w", piece) \
                     or re.search(r"(?<![A-Za-z])[mS]\^\(|\^\([^()]*\)\(", piece):
                 continue  # (an order or a derivative, m^(k), a^(5)(1): a script of the prose)
-            typeset = expression_tex(piece.replace(" | ", " \u2223 "))
+            implicit = re.sub(r"(?<![\w.])(\d+)(?=[A-Za-z(])", r"\1*", piece)  # 2N, 2((1+z)/2)
+            typeset = expression_tex(implicit.replace(" | ", " \u2223 "))
             if typeset is not None:  # plain brackets: a long formula breaks at its operators
                 typeset = re.sub(r"\\(?:left|right)(?=[()])", "", typeset)
                 wrapped = piece.startswith("(") and _closing(piece, 1) == len(piece) - 1

@@ -68,7 +68,7 @@ def compare_sufficiency(claim: Claim, schemes: dict[str, SchemeEntry], certifica
         scheme, level = schemes[entry["scheme"]], int(entry["level"])
         verify_mask(entry, scheme)
         s = entry["search"]
-        searched.append(f"{scheme.key} C^{level}: {s['values']} values in {s['cells']} cell(s) of the criterion, "
+        searched.append(f"{scheme.key} C^{level}: {s['values']} value(s) in {s['cells']} cell(s) of the criterion, "
                         f"the criterion holding at {s['criterion_holds']}, words up to length {s['word_length']}")
         if entry["witness"] is None:
             continue

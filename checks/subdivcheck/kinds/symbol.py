@@ -290,7 +290,7 @@ def compare_row(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome
     except (TypeError, ValueError):
         pub_one = None
     info = (f"S(1) = {show(row['derivatives'][0])}, S'(1) = {show(row['derivatives'][1])}, support "
-            f"[{row['support'][0]}, {row['support'][1]}], symmetric: {row['symmetric']}")
+            f"[{row['support'][0]}, {row['support'][1]}], {'symmetric' if row['symmetric'] else 'not symmetric'}")
     differs = f"The printed generating function differs from the exact S ({info}); the printed one has S(1) = {show(pub_one)}."
     return decide_text(claim, equal, sympy.factor(value), sympy.factor(s), f"Exactly a(z) b(z) with the solved parameters; {info}.",
                   differs)
