@@ -126,7 +126,7 @@ def cert_names(paths: list[str | None], most: int = 3) -> str:
     if len(names) <= most:
         return ", ".join(T.code(n) for n in names)
     folders = sorted({n.rpartition("/")[0] for n in names})
-    return (f"the {len(names)} files of the claims drawn, in "
+    return (f"{len(names)} certificate files in "
             + " and ".join(T.code(f"proofs/{f}/") for f in folders)
             + " (each named by its claim's place)")
 

@@ -59,7 +59,8 @@ SUM = re.compile(r"\b(sum|prod)_(?:\{([a-z0-9=+\-<\u2264]{1,12})\}|\(([a-z0-9=+\
                  r"(?:\^(?:\{([a-z0-9+\-]{1,8})\}|([a-z0-9]+)))?")
 MATH_WORD = re.compile(r"\b(%s)\b" % "|".join(MATH_WORDS))
 # Functions of the checker's prose set as formulas: ceil(w/(a-1)), sqrt(21), log_2.
-CALL = re.compile(r"\b(ceil|floor|sqrt)\(|\blog_(\d+)\b|\b([A-Za-z])\^\((?=[^()]*\()|\bsqrt (\d+)\b")
+CALL = re.compile(r"\b(ceil|floor|sqrt)\(|\blog_(\d+)\b|\b([A-Za-z])\^\((?=[^()]*\()|\bsqrt (\d+)\b"
+                  r"|\b(cos|sin|exp)(?:\^(\d+))?(?=\()|\bsum(?= [A-Za-z]_)")
 TEXT_SPECIAL = re.compile(SCRIPT_GROUP.pattern + r"|\\([A-Za-z]+)(?![A-Za-z])")
 
 
@@ -93,6 +94,10 @@ def _first_formula(s: str) -> tuple[int, int, str] | None:
         return m.start(), m.end(), MATH_WORDS[m.group(1)]
     if m.group(2):
         return m.start(), m.end(), rf"\log_{{{m.group(2)}}}"
+    if m.group(5):  # cos^2(...): the function's name, its power
+        return m.start(), m.end(), rf"\{m.group(5)}" + (rf"^{{{m.group(6)}}}" if m.group(6) else "")
+    if m.group(0) == "sum":  # sum a_n z^n
+        return m.start(), m.end(), r"\sum"
     if m.group(4):
         return m.start(), m.end(), rf"\sqrt{{{m.group(4)}}}"
     close = _closing(s, m.end())

@@ -141,7 +141,8 @@ LABELS: dict[str, Callable[[Items, dict | None], str | None]] = {
     "criterion_endpoint": endpoint,
     "proof": system,
     "base_symbol": system,
-    "pseudo_spline": system,
+    "pseudo_spline": lambda items, cert: rf"l = {items[0]},\ \text{{type {items[1]}}}" if len(items) == 2
+    and all(isinstance(x, str) and x.isdigit() for x in items) else system(items, cert),  # [l, type]
     "mask": lambda items, cert: braces([flat(x) for x in items]),
     "width": lambda items, cert: rf"w = {items[0]},\ a = {items[1]}" if len(items) == 2
     else None,

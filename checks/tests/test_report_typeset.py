@@ -273,4 +273,4 @@ def test_many_certificates_are_named_by_their_folder() -> None:
     few = F.cert_names(["proofs/p/a.json", "proofs/p/b.json"])
     assert "a.json" in few.replace(r"\allowbreak{}", "")
     many = F.cert_names([f"proofs/p/c{i}.json" for i in range(40)]).replace(r"\allowbreak{}", "")
-    assert "the 40 files" in many and "proofs/p/" in many and "c7.json" not in many
+    assert "40 certificate files" in many and "proofs/p/" in many and "c7.json" not in many
