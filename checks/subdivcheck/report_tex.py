@@ -241,7 +241,10 @@ def _text(s: str) -> str:
                 return base + index
             op, script = "_", index
         if base not in NAMES and not op:
-            return base
+            before, after = m.string[max(0, m.start() - 1):m.start()], m.string[m.end():m.end() + 2]
+            variable = len(base) == 1 and base not in "aAI" and not re.match(r"[\w'\-.]", before) \
+                and not re.match(r"\.\w|['\-]", after)  # "every k", not "e.g.", "B-spline"
+            return rf"\({base}\)" if variable else base
         name = "\\" + base if base in NAMES else base
         return rf"\({name}{op}{{{script}}}\)" if op else rf"\({name}\)"
     return TEXT_TOKEN.sub(token, s)

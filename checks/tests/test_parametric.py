@@ -51,7 +51,8 @@ def test_four_point_ends_are_closed(workspace):
     assert v[C + "thm3.2"]["verdict"] == "refuted"  # printed (0, 1/4), exact (0, theta*)
     assert v[C + "sec2.2.dyn_c1"]["verdict"] == "confirmed"
     c0 = v[C + "thm3.1"]["truth"]
-    assert c0["holds"][0]["hi"] == {"exact": "1/2", "decimal": "0.5", "closed": False}
+    assert c0["holds"][0]["hi"] == {"exact": "1/2", "decimal": "0.5", "closed": False,
+                                    "poly": [-1, 2], "interval": ["1/2", "1/2"]}
 
 
 CORRUPTIONS = {  # name -> (claim, side of the segment, change, the check that must catch it)

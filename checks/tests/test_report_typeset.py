@@ -211,16 +211,22 @@ def test_formulas_of_the_prose_are_read_by_the_grammar_parser() -> None:
         r"equivalence with \((1 - z)^{4} \mid S - 2\)  for \(i \ge 3\)"
     assert T.text("[A0 - 2 = 0, 3*A2 + A3 = 0]") == r"[\(A_{0} - 2 = 0\), \(3 A_{2} + A_{3} = 0\)]"
     assert T.text("of order N-k-1 here") == r"of order \(N - k - 1\) here"
-    for glued in ("the level-1 difference", "x = 0.5", "see sec2.2.dyn_c1"):
+    for glued in ("the level-1 difference", "see sec2.2.dyn_c1"):
         assert r"\(" not in T.text(glued)
+    assert T.text("x = 0.5") == r"\(x\) = 0.5"  # a decimal point is not the end of a formula
+
+
+def test_a_one_letter_variable_of_the_prose_is_set_in_math() -> None:
+    assert T.text("(every k, every mask)") == r"(every \(k\), every mask)"
+    assert T.text("e.g. the B-spline, i.e. a type I") == "e.g. the B-spline, i.e. a type I"
 
 
 def test_a_label_of_stars_is_not_a_power() -> None:
-    assert T.text("condition (**) on m") == "condition (**) on m"
+    assert T.text("condition (**) on m") == r"condition (**) on \(m\)"
 
 
 def test_a_sum_in_prose_is_a_summation_sign() -> None:
-    assert T.text("as sum_{k=2}^i k, (sum_j a)") == r"as \(\sum_{k=2}^{i}\) k, (\(\sum_{j}\) a)"
+    assert T.text("as sum_{k=2}^i k, (sum_j a)") == r"as \(\sum_{k=2}^{i}\) \(k\), (\(\sum_{j}\) a)"
 
 
 def test_the_checkers_prose_sets_its_formulas_in_math() -> None:
@@ -229,11 +235,11 @@ def test_the_checkers_prose_sets_its_formulas_in_math() -> None:
     assert T.text("a m_i^(k) = m_(i-a+1)^(k+1)") == r"a \(m_{i}^{(k)}\) = \(m_{i-a+1}^{(k+1)}\)"
     assert T.text("a^(5)(1) and z^(a-1)") == r"\(a^{(5)}\)(1) and \(z^{a - 1}\)"
     assert T.text("-6 A0 M2") == r"\(-6\) \(A_{0}\) \(M_{2}\)"  # a minus sign, not a hyphen
-    assert T.text("N = ceil(w/(a-1))") == r"N = \(\lceil w/(a-1)\rceil\)"
+    assert T.text("N = ceil(w/(a-1))") == r"\(N\) = \(\lceil w/(a-1)\rceil\)"
     assert T.text("(-3 + sqrt(21))/128") == r"\(\frac{-3 + \sqrt{21}}{128}\)"
     assert T.text("(z^(a-1))^(k+1)") == r"\((z^{a - 1})^{k + 1}\)"
-    assert T.text("x (and (z - 1))") == r"x (and \((z - 1)\))"
-    assert T.text("prod_(i<=k) x") == r"\(\prod_{i\le k}\) x"
+    assert T.text("x (and (z - 1))") == r"\(x\) (and \((z - 1)\))"
+    assert T.text("prod_(i<=k) x") == r"\(\prod_{i\le k}\) \(x\)"
     assert T.text("Hoelder exponent -log_2 JSR") == r"Hölder exponent -\(\log_{2}\) JSR"
     assert T.text("see sec2.2.dyn_c1") == r"see sec2.2.dyn\_c1"  # identifiers stay text
 
