@@ -167,7 +167,7 @@ def _prose_formula(s: str) -> tuple[int, int, str] | None:
         for j in range(run, i, -1):
             start, end = first[0], tokens[j - 1][1]
             piece, after = s[start:end], s[end:end + 2]
-            if re.match(r"[\w^_(]|\.\d", after) or not FORMULA_OPERATOR.search(piece) \
+            if re.match(r"[\w^_(\u2032]|\.\d", after) or not FORMULA_OPERATOR.search(piece) \
                     or piece.count("(") != piece.count(")") or not re.search(r"\w", piece) \
                     or re.search(r"(?<![A-Za-z])[mS]\^\(|\^\([^()]*\)\(", piece):
                 continue  # (an order or a derivative, m^(k), a^(5)(1): a script of the prose)
@@ -185,6 +185,7 @@ def text(s: str) -> str:
     (``(1-z)^4 | S - 2``, ``32*theta**3 + 4*theta - 1``) and simple scripts (``x^2``,
     ``z^{j/2}``, ``m_(ai+l)``, ``A0`` as A_0), sums and ``ceil``, ``sqrt``, ``log_2`` set in
     math; the checker's algebraic numbers as "the real root approx x of p"."""
+    s = re.sub(r"(?<=\b[A-Za-z])'{1,3}(?=\()", lambda m: "\u2032" * len(m[0]), s)  # a''(1): primes
     root = _root_prose(s) or _prose_formula(s)
     if root:
         start, end, tex_ = root
