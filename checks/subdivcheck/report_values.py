@@ -232,6 +232,8 @@ def shown(claim: dict[str, Any], which: str, cert: dict | None) -> str:
     if value is not None and not isinstance(value, str):  # a structured value (values.py)
         var = str((cert or {}).get("parameter") or "x")
         items = leaves(value, var)
+        if not isinstance(items, list) and kind == "proof" and (cert or {}).get("case") == "moments":
+            items = rf"S^{{({int(cert['degree'])})}}(1) = {items}"  # a derivative of S at 1
         return T.math(labelled(items, kind, cert) if isinstance(items, list) else items)
     sets = kind in ("criterion", "continuity", "row_continuity")
     if sets and plain and (which == "published" or not tex):

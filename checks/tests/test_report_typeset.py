@@ -280,3 +280,9 @@ def test_many_certificates_are_named_by_their_folder() -> None:
     assert "a.json" in few.replace(r"\allowbreak{}", "")
     many = F.cert_names([f"proofs/p/c{i}.json" for i in range(40)]).replace(r"\allowbreak{}", "")
     assert "40 certificate files" in many and "proofs/p/" in many and "c7.json" not in many
+
+
+def test_a_derivative_of_the_symbol_is_labelled_with_its_order() -> None:
+    claim = {"id": "p:s3", "kind": "proof", "published": "A3", "derived": {"expr": "A3", "tex": "A_{3}"}}
+    cert = {"case": "moments", "degree": "3"}
+    assert V.shown(claim, "derived", cert) == r"$S^{(3)}(1) = A_{3}$"
