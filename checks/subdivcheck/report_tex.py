@@ -48,7 +48,7 @@ TEXT_TOKEN = re.compile(r"\b(%s|[A-Za-z])(?:([\^_])(-?[0-9]+|-?[A-Za-z])|(?<=[a-
 BRACED, BRACKETED, TOKEN = (r"\{([A-Za-z0-9+\-/*,.\(\)=<'\s]{1,24})\}", r"\(([A-Za-z0-9_+\-/*,=<\s]{1,16})\)",
                             r"(-?[A-Za-z0-9])(?![A-Za-z0-9])")
 SCRIPT = rf"([\^_])(?:{BRACED}|{BRACKETED}|{TOKEN})"
-SCRIPT_GROUP = re.compile(r"(\b(?:%s)|(?<![A-Za-z])[A-Za-z]|[0-9)])((?:%s){1,2})(?=(\()?)" % (
+SCRIPT_GROUP = re.compile(r"(\b(?:%s)|(?<![A-Za-z])[A-Za-z]|[0-9)|])((?:%s){1,2})(?=(\()?)" % (
     "|".join(GREEK), re.sub(r"(?<!\\)\((?![?\]])", "(?:", SCRIPT)))  # its groups not captured
 SPELLING = {"Hoelder": "H\u00f6lder"}
 # Names of the checker's prose that stand for formulas: Huang's local matrices.
@@ -161,8 +161,10 @@ def _prose_formula(s: str) -> tuple[int, int, str] | None:
             pos = re.compile(r"\w+|.").match(s, pos).end()
     for i, first in enumerate(tokens):
         before = s[max(0, first[0] - 2):first[0]] if first else ""
-        if first is None or not re.search(r"(?:^|\s)[(\[{]?$", before):
-            continue  # glued to a word, a script, a decimal point, an operator, or an argument
+        if first is None or not re.search(r"(?:^|\s)[(\[{]?$", before) \
+                or re.match(r"[+*/^=<>|]", s[first[0]]) \
+                or (s[first[0]] == "-" and re.search(r"(?:^|[^A-Za-z])[A-Za-z0-9)]\s*$", s[:first[0]])):
+            continue  # glued to a word, a script, a decimal point, an operand, or an argument
         run = next((j for j in range(i, len(tokens)) if tokens[j] is None), len(tokens))
         for j in range(run, i, -1):
             start, end = first[0], tokens[j - 1][1]
@@ -186,6 +188,7 @@ def text(s: str) -> str:
     ``z^{j/2}``, ``m_(ai+l)``, ``A0`` as A_0), sums and ``ceil``, ``sqrt``, ``log_2`` set in
     math; the checker's algebraic numbers as "the real root approx x of p"."""
     s = re.sub(r"(?<=\b[A-Za-z])'{1,3}(?=\()", lambda m: "\u2032" * len(m[0]), s)  # a''(1): primes
+    s = s.replace(" -> ", " \u2192 ")
     root = _root_prose(s) or _prose_formula(s)
     if root:
         start, end, tex_ = root
