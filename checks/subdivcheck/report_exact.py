@@ -2,7 +2,8 @@
 
 A real algebraic number is given by its minimal polynomial and an isolating interval (a
 certificate's candidate ``{"poly", "interval", "approx"}``, or an end of an exact smoothness set
-``{"exact", "decimal", "closed"}`` of the verdicts' ``truth`` field); it is typeset as a
+``{"exact", "decimal", "closed", "poly", "interval"}`` of the verdicts' ``truth`` field, read from
+``poly`` and ``interval``); it is typeset as a
 fraction, a closed form with one square root, or in words, "the real root ≈ 0.1927292 of
 32θ³ + 4θ − 1". An exact smoothness set (issue 12: ``holds`` / ``fails`` / ``undecided``, each a
 list of intervals) is read from the claim's ``truth`` when the verdicts have it, else derived
