@@ -450,10 +450,11 @@ def limit_values(low: int, mask: list[Fraction], a: int) -> tuple[int, int, list
 def derivative_points(level: int, first: int, values: list[float], a: int, order: int
                       ) -> list[tuple[float, float]]:
     """The divided differences of order ``order`` of the limit values at ``(first + i)/a^level``,
-    with a step ``h`` of about 1/(2 DRAWN_POINTS) of the support: ``Delta_h^order phi / h^order``
-    at the middle of each stencil. A step coarser than the last level's keeps the curve readable
-    (at the finest step the differences of a Hoelder-continuous derivative are mostly noise)."""
-    lag = max(1, len(values) // (2 * DRAWN_POINTS))
+    with a step ``h`` of about 2^(order-1)/(2 DRAWN_POINTS) of the support: ``Delta_h^order phi /
+    h^order`` at the middle of each stencil. A step coarser than the last level's, the coarser the
+    higher the order, keeps the curve readable (at the finest step the differences of a
+    Hoelder-continuous derivative are mostly noise)."""
+    lag = max(1, len(values) // (2 * DRAWN_POINTS)) * 2 ** max(0, order - 1)
     diffs = values
     for _ in range(order):
         diffs = [y - x for x, y in zip(diffs, diffs[lag:])]
