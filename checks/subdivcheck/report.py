@@ -75,7 +75,7 @@ def load(path: Path) -> dict[str, Any]:
         for key in OPTIONAL_CLAIM_KEYS:
             need(isinstance(c.get(key), (str, type(None))), f"claims[{i}].{key}",
                  "not a string or null")
-        for key in ("derived", "published_value"):
+        for key in ("derived", "published_value", "factor"):
             need(structured(c.get(key)), f"claims[{i}].{key}",
                  "not text, null or a structured value (checks/FORMAT.md, \"Structured values\")")
         need(c["paper"] in papers, f"claims[{i}].paper", f"unknown paper {c['paper']!r}")

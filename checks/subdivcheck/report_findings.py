@@ -20,7 +20,7 @@ from . import report_exact as E
 from . import report_tex as T
 from .report_tables import anchor, natural, place
 from .report_tex import location_head
-from .report_values import matrix_anchor, printed_tex, shown
+from .report_values import matrix_anchor, printed_tex, shown, structured_tex
 
 SEVERITIES = ("result", "misprint", "artefact", "unclassified")
 SEVERITY_TEXT = {"result": "changes a result", "misprint": "misprint", "artefact":
@@ -193,10 +193,15 @@ def findings_tex(data: dict[str, Any], certs: dict[str, dict]) -> str:
 # ------------------------------------------------------------------ the corrections table
 
 def correction(claim: dict[str, Any], cert: dict | None) -> str:
+    """The corrected value: the exact sets, else the derived value; a generating function that is
+    a constant multiple of the printed one says so first (``factor``, checks/FORMAT.md)."""
     sets = E.exact_sets(claim, cert)
     if sets is not None:
         return E.sets_text(sets)
-    return shown(claim, "derived", cert)
+    factor = claim.get("factor")
+    times = rf"${structured_tex(factor)}$ times the printed value: " if factor is not None \
+        and not isinstance(factor, (str, list)) else ""
+    return times + shown(claim, "derived", cert)
 
 
 def correction_groups(data: dict[str, Any]) -> list[list[dict[str, Any]]]:

@@ -154,3 +154,10 @@ def test_further_errata_are_counted_without_those_shown() -> None:
              claim("p:thm4.4.criterion", "erratum", kind="criterion", severity="result"))
     lines = dict(K.findings(d, {}))["p"]
     assert any(ln.startswith("1 further printed value is corrected") for ln in lines)
+
+
+def test_a_constant_multiple_of_the_printed_value_is_said_in_the_correction() -> None:
+    c = claim("p:table3.row2", "erratum", kind="table_row", published="z/256",
+              derived={"expr": "z/128", "tex": r"\frac{z}{128}"}, factor=2)
+    assert K.correction(c, None) == r"$2$ times the printed value: $\frac{z}{128}$"
+    assert "times" not in K.correction({**c, "factor": None}, None)

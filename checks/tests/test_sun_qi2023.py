@@ -220,3 +220,12 @@ def test_ideals_are_checked_not_completed():
         proof.basis([a1**2 - a2, a1 * a2 - 1])
     with pytest.raises(CertificateError, match="radical membership is not decided"):
         proof.in_radical([a1**2], a1)
+
+
+def test_a_generating_function_off_by_a_constant_names_the_factor(sq):
+    """Table 3, row 2 prints the denominator 128 where the caption's prefactor 2 z^-3 needs
+    2^6 = 64 (transcriber's note): the exact S is twice the printed one, S(1) = 2 against 1."""
+    assert sq.check("sun_qi2023:table3.row2", "sun_qi2023:table2.row1") == 0
+    v = sq.verdicts()
+    assert v["sun_qi2023:table3.row2"]["verdict"] == "erratum" and v["sun_qi2023:table3.row2"]["factor"] == 2
+    assert "factor" not in v["sun_qi2023:table2.row1"]  # confirmed: no factor

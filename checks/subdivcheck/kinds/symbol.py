@@ -292,8 +292,11 @@ def compare_row(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome
     info = (f"S(1) = {show(row['derivatives'][0])}, S'(1) = {show(row['derivatives'][1])}, support "
             f"[{row['support'][0]}, {row['support'][1]}], {'symmetric' if row['symmetric'] else 'not symmetric'}")
     differs = f"The printed generating function differs from the exact S ({info}); the printed one has S(1) = {show(pub_one)}."
-    return decide_text(claim, equal, sympy.factor(value), sympy.factor(s), f"Exactly a(z) b(z) with the solved parameters; {info}.",
-                  differs)
+    outcome = decide_text(claim, equal, sympy.factor(value), sympy.factor(s), f"Exactly a(z) b(z) with the solved parameters; {info}.",
+                          differs)
+    factor = None if equal else sympy.cancel(sympy.together(s / value))  # exact = factor * printed, if a number
+    return replace(outcome, extra={**outcome.extra, "factor": structured(factor)}) if factor is not None and factor.is_Rational \
+        else outcome
 
 
 # ------------------------------------------------------------------ base symbols
