@@ -20,7 +20,7 @@ from . import report_exact as E
 from . import report_tex as T
 from .report_tables import anchor, natural, place
 from .report_tex import location_head
-from .report_values import matrix_anchor, printed_tex, shown
+from .report_values import matrix_anchor, printed_tex, shown, structured_tex
 
 SEVERITIES = ("result", "misprint", "artefact", "unclassified")
 SEVERITY_TEXT = {"result": "changes a result", "misprint": "misprint", "artefact":
@@ -77,9 +77,14 @@ def conclusion(note: str | None) -> str:
 # ------------------------------------------------------------------ key findings
 
 def grouped(claims: list[dict[str, Any]]) -> str:
-    """Links to several claims by their locations, comma-separated, with their number."""
-    return (", ".join(link(c, T.text(location_head(c))) for c in claims)
-            + f" ({len(claims)} claim{'s' if len(claims) > 1 else ''})")
+    """Links to several claims by their locations, with their number; a first part common to
+    all locations is said once ("Section 4: Table 1, row 2; Table 1, row 3 (2 claims)")."""
+    heads = [location_head(c) for c in claims]
+    first = {h.split(", ", 1)[0] for h in heads}
+    common = len(claims) > 1 and len(first) == 1 and all(", " in h for h in heads)
+    links = [link(c, T.text(h.split(", ", 1)[1] if common else h)) for c, h in zip(claims, heads)]
+    return ((T.text(first.pop()) + ": " + "; ".join(links)) if common else ", ".join(links)) \
+        + f" ({len(claims)} claim{'s' if len(claims) > 1 else ''})"
 
 
 def reason(claim: dict[str, Any]) -> str:
@@ -188,10 +193,15 @@ def findings_tex(data: dict[str, Any], certs: dict[str, dict]) -> str:
 # ------------------------------------------------------------------ the corrections table
 
 def correction(claim: dict[str, Any], cert: dict | None) -> str:
+    """The corrected value: the exact sets, else the derived value; a generating function that is
+    a constant multiple of the printed one says so first (``factor``, checks/FORMAT.md)."""
     sets = E.exact_sets(claim, cert)
     if sets is not None:
         return E.sets_text(sets)
-    return shown(claim, "derived", cert)
+    factor = claim.get("factor")
+    times = rf"${structured_tex(factor)}$ times the printed value: " if factor is not None \
+        and not isinstance(factor, (str, list)) else ""
+    return times + shown(claim, "derived", cert)
 
 
 def correction_groups(data: dict[str, Any]) -> list[list[dict[str, Any]]]:

@@ -95,9 +95,37 @@ def test_claims_are_placed_in_the_papers_sections_in_order() -> None:
 
 def test_checker_lists_are_labelled_by_kind() -> None:
     claim = {"kind": "factorization", "published_tex": r"[3,\allowbreak \frac{1}{8},\allowbreak z^{4}]",
-             "published": "[3, 1/8, z**4]"}
+             "published": "[3, 1/8, z**4]", "published_value": [
+                 3, {"rational": "1/8"}, {"polynomial": {"var": "z", "coeffs": ["0", "0", "0", "0", "1"]}}]}
     shown = V.shown(claim, "published", None)
     assert "k = 3" in shown and r"d_{3}(z) = z^{4}" in shown
+
+
+def test_a_published_list_comes_from_the_structured_value_not_from_its_latex() -> None:
+    """The LaTeX is never split at its separators: without ``published_value`` a list in
+    ``published_tex`` is shown whole, with it the items are the value's."""
+    claim = {"kind": "factorization", "published_tex": r"[3,\allowbreak \frac{1}{8},\allowbreak z^{4}]",
+             "published": "[3, 1/8, z**4]"}
+    assert "k = " not in V.shown(claim, "published", None)
+    claim["published_value"] = [5, {"rational": "1/32"}, {"expr": "w", "tex": "w"}]
+    assert V.shown(claim, "published", None).replace(r"\allowbreak ", "") \
+        == r"$k = 5,\ a^{-k} = \frac{1}{32},\ d_{5}(z) = w$"
+
+
+def test_truth_ends_are_read_from_poly_and_interval_not_from_exact() -> None:
+    from subdivcheck import report_exact as E
+    end = {"exact": "not read", "decimal": "0.19", "closed": False, "poly": [-1, 4, 0, 32],
+           "interval": ["0", "1/2"]}
+    tex = E.truth_end(end, "theta").tex
+    assert r"32\theta^{3} + 4\theta - 1" in tex and "0.1927292" in tex
+    assert E.truth_end({**end, "poly": [-1, 3], "interval": ["1/3", "1/3"]}, "t").tex == r"\frac{1}{3}"
+
+
+def test_published_expressions_are_read_by_the_grammar_parser() -> None:
+    """``report_tex`` has no parser of its own: what ``subdivcheck.expr`` refuses is not typeset."""
+    assert T.grammar_tex("a(z) = sum a_n z^n") is None  # not the grammar
+    assert T.grammar_tex("Eq(alpha1, -1/2)") is None  # sympy's form: the structured value is used
+    assert T.grammar_tex("alpha1 + 4*alpha2 = -A2/4") == r"\alpha_{1} + 4 \alpha_{2} = -\frac{A_{2}}{4}"
 
 
 def test_a_printed_root_is_typeset_from_its_polynomial_when_the_interval_isolates_it() -> None:
@@ -137,7 +165,7 @@ def test_a_printed_text_with_words_typesets_each_formula_clause() -> None:
 
 def test_checker_prose_in_words_and_formulas() -> None:
     assert T.text("1 instance(s), 2 eigenvalue(s)") == "1 instance, 2 eigenvalues"
-    assert T.text("root of 32*theta**3 - 1") == r"root of 32 \(\theta^{3}\) - 1"
+    assert T.text("root of 32*theta**3 - 1") == r"root of \(32 \theta^{3} - 1\)"
     assert T.text("rho(Dbar_k) < 1") == r"\(\rho\)(\(\bar D_k\)) \textless{} 1"
     assert T.text("a^-k") == r"\(a^{-k}\)"
 
@@ -172,28 +200,46 @@ def test_region_hook_is_called_only_for_claims_with_a_region(monkeypatch: pytest
 
 def test_window_orders_in_words() -> None:
     claim = {"id": "p:w", "kind": "windows", "published": "[[6, 5], True]",
-             "published_tex": r"[[6,\allowbreak 5],\allowbreak \text{True}]"}
+             "published_tex": r"[[6,\allowbreak 5],\allowbreak \text{True}]",
+             "published_value": [[6, 5], True]}
     shown = V.shown(claim, "published", None).replace(r"\allowbreak ", "")
     assert shown == r"$\text{orders } 6, 5:\ \text{invariant}$"
 
 
+def test_formulas_of_the_prose_are_read_by_the_grammar_parser() -> None:
+    assert T.text("equivalence with (1-z)^4 | S - 2 for i >= 3") == \
+        r"equivalence with \((1 - z)^{4} \mid S - 2\)  for \(i \ge 3\)"
+    assert T.text("[A0 - 2 = 0, 3*A2 + A3 = 0]") == r"[\(A_{0} - 2 = 0\), \(3 A_{2} + A_{3} = 0\)]"
+    assert T.text("of order N-k-1 here") == r"of order \(N - k - 1\) here"
+    for glued in ("the level-1 difference", "see sec2.2.dyn_c1"):
+        assert r"\(" not in T.text(glued)
+    assert T.text("x = 0.5") == r"\(x\) = 0.5"  # a decimal point is not the end of a formula
+
+
+def test_a_one_letter_variable_of_the_prose_is_set_in_math() -> None:
+    assert T.text("(every k, every mask)") == r"(every \(k\), every mask)"
+    assert T.text("e.g. the B-spline, i.e. a type I") == "e.g. the B-spline, i.e. a type I"
+
+
 def test_a_label_of_stars_is_not_a_power() -> None:
-    assert T.text("condition (**) on m") == "condition (**) on m"
+    assert T.text("condition (**) on m") == r"condition (**) on \(m\)"
 
 
 def test_a_sum_in_prose_is_a_summation_sign() -> None:
-    assert T.text("as sum_{k=2}^i k, (sum_j a)") == r"as \(\sum_{k=2}^{i}\) k, (\(\sum_{j}\) a)"
+    assert T.text("as sum_{k=2}^i k, (sum_j a)") == r"as \(\sum_{k=2}^{i}\) \(k\), (\(\sum_{j}\) a)"
 
 
 def test_the_checkers_prose_sets_its_formulas_in_math() -> None:
     """Scripts in brackets and braces, orders and derivatives, indexed capitals, functions and
     sums of the checker's notes come out as mathematics, never as raw ASCII."""
     assert T.text("a m_i^(k) = m_(i-a+1)^(k+1)") == r"a \(m_{i}^{(k)}\) = \(m_{i-a+1}^{(k+1)}\)"
-    assert T.text("a^(5)(1) and z^(a-1)") == r"\(a^{(5)}\)(1) and \(z^{a-1}\)"
-    assert T.text("-6 A0 M2") == r"\(-\)6 \(A_{0}\) \(M_{2}\)"  # a minus sign, not a hyphen
-    assert T.text("N = ceil(w/(a-1))") == r"N = \(\lceil w/(a-1)\rceil\)"
-    assert T.text("(-3 + sqrt(21))/128") == r"(\(-\)3 + \(\sqrt{21}\))/128"
-    assert T.text("prod_(i<=k) x") == r"\(\prod_{i\le k}\) x"
+    assert T.text("a^(5)(1) and z^(a-1)") == r"\(a^{(5)}\)(1) and \(z^{a - 1}\)"
+    assert T.text("-6 A0 M2") == r"\(-6\) \(A_{0}\) \(M_{2}\)"  # a minus sign, not a hyphen
+    assert T.text("N = ceil(w/(a-1))") == r"\(N\) = \(\lceil w/(a-1)\rceil\)"
+    assert T.text("(-3 + sqrt(21))/128") == r"\(\frac{-3 + \sqrt{21}}{128}\)"
+    assert T.text("(z^(a-1))^(k+1)") == r"\((z^{a - 1})^{k + 1}\)"
+    assert T.text("x (and (z - 1))") == r"\(x\) (and \((z - 1)\))"
+    assert T.text("prod_(i<=k) x") == r"\(\prod_{i\le k}\) \(x\)"
     assert T.text("Hoelder exponent -log_2 JSR") == r"Hölder exponent -\(\log_{2}\) JSR"
     assert T.text("see sec2.2.dyn_c1") == r"see sec2.2.dyn\_c1"  # identifiers stay text
 
@@ -211,3 +257,32 @@ def test_an_undecided_gap_is_rounded_outwards_so_its_ends_stay_ordered() -> None
     assert gap.endswith(", -1.985)")  # not -1.986, which would lie left of the root
     assert E.compact_tex([E.Span(E.End(rational.tex, rational.value, True), None)]) == \
         r"[-1.985, \infty)"  # a certified piece: rounded inwards, meeting the gap
+
+
+def test_a_claim_named_in_a_note_links_to_its_row() -> None:
+    known = {"p:sec1.sums", "q:thm1"}
+    tex = R.linked("See p:sec1.sums and claim thm2 and q:thm1.", "p", known)
+    assert rf"\hyperlink{{{R.anchor('p:sec1.sums')}}}" in tex and "p:sec1" not in tex
+    assert rf"\hyperlink{{{R.anchor('q:thm1')}}}" in tex  # another paper's: named in full
+    assert "claim thm2" in tex  # no such claim: left as text
+
+
+def test_derivative_panels_are_divided_differences_at_a_coarser_step() -> None:
+    level, first = 10, -3 * 2**10
+    values = [((first + i) / 2**level) ** 3 for i in range(6 * 2**10 + 1)]  # x^3 on [-3, 3]
+    pts = F.derivative_points(level, first, values, 2, 2)
+    assert len(pts) <= 3 * F.DRAWN_POINTS
+    assert all(abs(y - 6 * x) < 1e-6 for x, y in pts)  # (x^3)'' = 6x at each stencil's middle
+
+
+def test_many_certificates_are_named_by_their_folder() -> None:
+    few = F.cert_names(["proofs/p/a.json", "proofs/p/b.json"])
+    assert "a.json" in few.replace(r"\allowbreak{}", "")
+    many = F.cert_names([f"proofs/p/c{i}.json" for i in range(40)]).replace(r"\allowbreak{}", "")
+    assert "40 certificate files" in many and "proofs/p/" in many and "c7.json" not in many
+
+
+def test_a_derivative_of_the_symbol_is_labelled_with_its_order() -> None:
+    claim = {"id": "p:s3", "kind": "proof", "published": "A3", "derived": {"expr": "A3", "tex": "A_{3}"}}
+    cert = {"case": "moments", "degree": "3"}
+    assert V.shown(claim, "derived", cert) == r"$S^{(3)}(1) = A_{3}$"
