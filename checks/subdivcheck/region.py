@@ -310,10 +310,19 @@ def line(s: sympy.Expr, x: sympy.Symbol, y: sympy.Symbol, value: sympy.Rational,
                        where, "", "centred", (x.name,))
 
 
+def holder_class(level: int, power: int, arity: int, upper_jsr: flint.fmpq) -> int:
+    """The class ``C^c`` of the smoothest member: its cell's ``level``, or ``power - 1`` where the
+    Hoelder certificate's bound ``JSR(m / sigma^power) <= scale * gamma`` (verified) gives
+    ``JSR(q_{power-1}) <= a^(power-1) scale gamma < 1`` (``q_k = a^k m / sigma^{k+1}``): the level-
+    ``(power - 1)`` difference scheme contracts there, the criterion of the cells themselves (a Hoelder
+    lower bound above ``power - 1``)."""
+    return max(level, power - 1) if upper_jsr * arity ** (power - 1) < 1 else level
+
+
 def checked_field(s: sympy.Expr, free: list[sympy.Symbol], arity: int, data: dict) -> dict:
     """Re-verify ``region`` and its smoothest member: the point lies in a cell certified at its
     ``level`` (so the member is ``C^level``), and its Hoelder interval is certified on the line through
-    it (``smoothness.holder_bounds``); the verdict entry's ``region``."""
+    it (``smoothness.holder_bounds``); its class is ``holder_class``; the verdict entry's ``region``."""
     try:
         facts = verify(s, free, arity, data)
         best = data.get("smoothest")
@@ -331,8 +340,11 @@ def checked_field(s: sympy.Expr, free: list[sympy.Symbol], arity: int, data: dic
             require(inside, f"the smoothest member is in no cell certified C^{level}")
             require(_q(best["holder"]["value"]) == px, "the Hoelder certificate is not at the point")
             require(int(best["holder"]["power"]) >= level + 1, "the Hoelder certificate's power is below level + 1")
-            low, high, _ = smoothness.holder_bounds(line(s, x, y, sympy.Rational(int(py.p), int(py.q)), arity), best["holder"])
-            smoothest = {"point": [decimal(_frac(px)), decimal(_frac(py))], "class": level,
+            holder = best["holder"]
+            low, high, _ = smoothness.holder_bounds(line(s, x, y, sympy.Rational(int(py.p), int(py.q)), arity), holder)
+            smoothest = {"point": [decimal(_frac(px)), decimal(_frac(py))],
+                         "class": holder_class(level, int(holder["power"]), arity,
+                                               _q(holder["scale"]) * _q(holder["piece"]["gamma"])),
                          "holder_lower": smoothness.floor4(low), "holder_upper": smoothness.ceil4(high)}
     except CertificateError as error:
         raise CertificateError(f"region: {error}") from None

@@ -11,9 +11,11 @@ import subprocess
 import sys
 from fractions import Fraction
 
+import flint
 import pytest
 
 from conftest import ROOT
+from subdivcheck import region as region_check
 from subdivcheck.exact import CertificateError
 from subdivcheck.figures_region import region_figure
 from subdivcheck.kinds import row_smoothness
@@ -130,6 +132,19 @@ def test_corruption_is_caught(row: tuple, name: str) -> None:
     with pytest.raises(CertificateError) as caught:
         row_smoothness.verify_region(scheme, s, free, region)
     assert message in str(caught.value), str(caught.value)
+
+
+def test_class_from_the_hoelder_certificate(row: tuple) -> None:
+    """The smoothest member's class: its Hoelder certificate bounds ``JSR(m / sigma^3) <= scale * gamma``;
+    below ``1/4`` (binary) the level-2 difference scheme ``4 m / sigma^3`` contracts (C^2), at ``1/4``
+    or above the class is its cell's level."""
+    scheme, s, free, certificate = row
+    holder = certificate["region"]["smoothest"]["holder"]
+    assert holder["power"] == 3 and Fraction(holder["scale"]) * Fraction(holder["piece"]["gamma"]) < Fraction(1, 4)
+    assert row_smoothness.verify_region(scheme, s, free, certificate["region"])["smoothest"]["class"] == 2
+    assert region_check.holder_class(1, 3, 2, flint.fmpq(1, 4)) == 1
+    assert region_check.holder_class(1, 3, 2, flint.fmpq(1, 4) - flint.fmpq(1, 10**9)) == 2
+    assert region_check.holder_class(1, 2, 2, flint.fmpq(1, 8)) == 1  # power 2 says C^1 at most
 
 
 MASK = "-a,b,1/2+a,1-2*b,1/2+a,b,-a"  # sums to 2, sigma divides it for all (a, b)
