@@ -33,17 +33,20 @@ def main() -> None:
     derive = time.time() - started
     transcription = load(PAPER)
     check = 0.0
-    for claim_id, data in regions.items():
+    for row_id, data in regions.items():  # the row's certificate gives the solved parameters
         data = json.loads(json.dumps(sunqi._plain(data)))
-        claim = next(c for c in transcription.claims if c.id == claim_id)
+        claim = next(c for c in transcription.claims if c.id == row_id)
         scheme = transcription.schemes[claim.scheme]
-        s, free = row_smoothness.row_symbol(scheme, int(claim.options["perturbation"]), int(claim.options["target"]))
+        name = claim.id.split(":")[1]
+        certificate = json.loads((ROOT / "proofs" / "sun_qi2023" / f"{name}.json").read_text())
+        s, free = row_smoothness.row_symbol(scheme, int(claim.options["perturbation"]), int(claim.options["target"]),
+                                            certificate)
         started = time.time()
         field = row_smoothness.verify_region(scheme, s, free, data)
         check += time.time() - started
         (x0, x1), (y0, y1) = [[Fraction(v) for v in side] for side in data["box"]]
         area = (x1 - x0) * (y1 - y0)
-        print(f"{claim_id}: box {field['box']}, cells "
+        print(f"{claim.id}: box {field['box']}, cells "
               f"{sum(len(lv['cells']) for lv in data['levels'])}, smoothest {field['smoothest']}")
         for k, lv in enumerate(data["levels"]):
             shares = {name: float(Fraction(v) / area) for name, v in lv["areas"].items()}

@@ -16,7 +16,10 @@ Per level ``k``: ``q_k = a^k S / sigma^{k+1}`` is affine in ``(x, y)``, so are i
   (where ``r`` is an eigenvalue of ``s T_w``) misses the cell and ``s T_w`` has an odd number of real
   eigenvalues above ``r`` on all of it: ``rho(T_w) > 1``. At level 0 ``C^0`` fails there (no stable shifts needed, Dyn 1992); at ``k >= 1``
   the level-``k`` difference scheme does not contract (``noncontractive``: a failure of ``C^k`` only
-  with stable shifts, not certified for these masks); ``C^k`` fails wherever ``C^0`` does.
+  with stable shifts, not certified for these masks); ``C^k`` fails wherever ``C^0`` does, and ``q_k``
+  does not contract wherever ``q_{k-1}`` does not (``q_k`` contracting makes ``D_k = sigma q_k``
+  convergent, ``D_{k-1}`` then ``C^1``, hence convergent, so ``q_{k-1}`` contracts: Dyn 1992, the
+  difference scheme of a convergent scheme contracts).
 - cells are quadtree nodes ``(d, i, j)`` of the box, pairwise disjoint; areas are exact sums.
 """
 from __future__ import annotations
@@ -125,32 +128,45 @@ def word_polynomial(parts: list, entry: dict, charpolys: dict) -> flint.fmpq_mpo
     return g
 
 
-@lru_cache(maxsize=4096)
-def _to_bernstein(degree: int, lo: flint.fmpq, hi: flint.fmpq) -> flint.fmpq_mat:
-    """``B`` with ``B a`` = the Bernstein coefficients of degree ``d`` on ``[lo, hi]`` of the polynomial
-    with power coefficients ``a``: ``p(lo + (hi - lo) u) = sum_r a'_r u^r`` with ``a'_r = sum_i C(i, r)
-    lo^(i-r) (hi-lo)^r a_i``, then ``b_k = sum_{r <= k} C(k, r) / C(d, r) a'_r``."""
-    n, w = degree + 1, hi - lo
-    taylor = flint.fmpq_mat(n, n, [comb(i, r) * lo ** (i - r) * w ** r if r <= i else 0 for r in range(n) for i in range(n)])
-    basis = flint.fmpq_mat(n, n, [flint.fmpq(comb(k, r), comb(degree, r)) if r <= k else 0 for k in range(n) for r in range(n)])
-    return basis * taylor
+def _taylor(degree: int, lo: flint.fmpq, width: flint.fmpq) -> flint.fmpq_mat:
+    """``S`` with ``S a = a'``: ``p(lo + width u) = sum_r a'_r u^r``, ``a'_r = sum_i C(i, r) lo^(i-r)
+    width^r a_i``."""
+    n = degree + 1
+    return flint.fmpq_mat(n, n, [comb(i, r) * lo ** (i - r) * width ** r if r <= i else 0 for r in range(n) for i in range(n)])
 
 
-def coefficients(g: flint.fmpq_mpoly) -> flint.fmpq_mat:
-    """The matrix ``A[i, j]`` of the coefficients of ``x^i y^j``."""
+def on_box(g: flint.fmpq_mpoly, box: list[list[flint.fmpq]]) -> flint.fmpz_mat:
+    """The coefficient matrix ``G[i, j]`` of ``u^i v^j`` in ``c g(x_lo + W_x u, y_lo + W_y v)``, the
+    box mapped to the unit square, with the positive ``c`` that makes it integral (signs are kept)."""
     terms = g.to_dict()
     a = flint.fmpq_mat(max(i for i, _ in terms) + 1, max(j for _, j in terms) + 1)
     for (i, j), c in terms.items():
         a[i, j] = c
-    return a
+    (x0, x1), (y0, y1) = box
+    numerators, _ = (_taylor(a.nrows() - 1, x0, x1 - x0) * a * _taylor(a.ncols() - 1, y0, y1 - y0).transpose()).numer_denom()
+    return numerators
 
 
-def negative_on(a: flint.fmpq_mat, x0: flint.fmpq, x1: flint.fmpq, y0: flint.fmpq, y1: flint.fmpq) -> bool:
-    """``g < 0`` on the cell (``a`` its coefficient matrix): every tensor Bernstein coefficient of ``g``
-    on ``[x0, x1] x [y0, y1]`` is negative (``g`` is their convex combination there), so the curve
-    ``g = 0`` misses the cell."""
-    b = _to_bernstein(a.nrows() - 1, x0, x1) * a * _to_bernstein(a.ncols() - 1, y0, y1).transpose()
-    return all(b[i, j] < 0 for i in range(b.nrows()) for j in range(b.ncols()))
+@lru_cache(maxsize=8192)
+def _cell_bernstein(degree: int, depth: int, index: int) -> flint.fmpz_mat:
+    """``M`` with ``(M a)_k = 2^(d n) C(n, k) b_k`` (``n`` the degree): ``b_k`` the Bernstein coefficients
+    on ``[i / 2^d, (i + 1) / 2^d]`` of ``p(u) = sum_m a_m u^m``. With ``u = (i + s) / 2^d``,
+    ``2^(d n) p = sum_r a'_r s^r``, ``a'_r = sum_m C(m, r) i^(m-r) 2^(d (n-m)) a_m`` (integers), and
+    ``C(n, k) b_k = sum_{r <= k} C(n - r, k - r) a'_r``: integer maps, positive factors."""
+    n = degree + 1
+    shift = flint.fmpz_mat(n, n, [comb(m, r) * index ** (m - r) * 2 ** (depth * (degree - m)) if r <= m else 0
+                                  for r in range(n) for m in range(n)])
+    basis = flint.fmpz_mat(n, n, [comb(degree - r, k - r) if r <= k else 0 for k in range(n) for r in range(n)])
+    return basis * shift
+
+
+def negative_on(g: flint.fmpz_mat, cell: tuple[int, int, int]) -> bool:
+    """``g < 0`` on the quadtree cell ``(d, i, j)`` (``g`` from ``on_box``): every tensor Bernstein
+    coefficient of ``g`` there is negative (``g`` is their convex combination), so the curve ``g = 0``
+    misses the cell. Exact integer arithmetic (``_cell_bernstein``)."""
+    d, i, j = cell
+    b = _cell_bernstein(g.nrows() - 1, d, i) * g * _cell_bernstein(g.ncols() - 1, d, j).transpose()
+    return max(b.entries()) < 0
 
 
 def verify_outer(level0: list, outer: dict) -> list[list[flint.fmpq]]:
@@ -207,27 +223,29 @@ def _ancestors(cell: Cell) -> list[Cell]:
 
 
 def verify_level(parts: list | None, entry: dict, box: list[list[flint.fmpq]], depth: int,
-                 failing: set[Cell]) -> dict[str, flint.fmpq]:
+                 failing: set[Cell], stalled: set[Cell]) -> dict[str, flint.fmpq]:
     """The exact areas of one level: ``holds`` (polytope cells), ``fails`` (word cells at level 0; at
     level ``k >= 1`` the level-0 failing cells ``failing``, since ``C^k`` implies ``C^0``),
     ``noncontractive`` (word cells at ``k >= 1``: the level-``k`` difference scheme does not contract,
-    a failure of ``C^k`` only where the basic limit function has stable shifts), ``undecided`` (the
-    rest, which includes ``noncontractive``)."""
+    a failure of ``C^k`` only where the basic limit function has stable shifts; and ``stalled``, the
+    word cells of the levels below: ``q_k`` contracts only where ``q_{k-1}`` does), ``undecided`` (the
+    rest, which includes ``noncontractive``). The level's cells are disjoint from both sets."""
     level = int(entry["level"])
     area = (box[0][1] - box[0][0]) * (box[1][1] - box[1][0])
     require(entry["divisible"] == (parts is not None), "the divisibility of the symbol differs")
     cells = _cells(entry, depth) if parts is not None else []
     polytopes = [polytope_corners(parts, p) for p in entry["polytopes"]] if parts is not None else []
     charpolys: dict = {}
-    words = [coefficients(word_polynomial(parts, w, charpolys)) for w in entry["words"]] if parts is not None else []
+    words = [on_box(word_polynomial(parts, w, charpolys), box) for w in entry["words"]] if parts is not None else []
     seen: set[Cell] = set()
-    inside_failing = {a for c in failing for a in _ancestors(c)}
+    blocked = failing | stalled
+    inside_blocked = {a for c in blocked for a in _ancestors(c)}
     totals = {"h": flint.fmpq(0), "f": flint.fmpq(0), "n": flint.fmpq(0)}
     for cell, kind, ref in cells:
         d, i, j = cell
         require(not any(a in seen for a in _ancestors(cell)), f"cell {d} {i} {j} overlaps another")
-        require(cell not in inside_failing and not any(a in failing for a in _ancestors(cell)),
-                f"cell {d} {i} {j} overlaps a failing cell of level 0")
+        require(cell not in inside_blocked and not any(a in blocked for a in _ancestors(cell)),
+                f"cell {d} {i} {j} overlaps a failing cell of level 0 or a noncontractive cell below")
         require((kind == "f") == (level == 0) or kind == "h", f"cell {d} {i} {j}: type {kind} at level {level}")
         seen.add(cell)
         wx, wy = (box[0][1] - box[0][0]) / 2**d, (box[1][1] - box[1][0]) / 2**d
@@ -238,13 +256,14 @@ def verify_level(parts: list | None, entry: dict, box: list[list[flint.fmpq]], d
             require(not missing, f"cell {d} {i} {j}: polytope {ref} is not shown to contract at a corner")
         else:
             require(0 <= ref < len(words), f"cell {d} {i} {j}: no word {ref}")
-            require(negative_on(words[ref], x0, x0 + wx, y0, y0 + wy),
+            require(negative_on(words[ref], cell),
                     f"cell {d} {i} {j}: the word's polynomial is not negative on it")
         totals[kind] += area / 4**d
     fails = totals["f"] + sum((area / 4**c[0] for c in failing), flint.fmpq(0))
     if parts is None:  # sigma^(k+1) does not divide the symbol: C^k fails (as for one parameter)
         fails = area
-    found = {"holds": totals["h"], "fails": fails, "noncontractive": totals["n"],
+    found = {"holds": totals["h"], "fails": fails,
+             "noncontractive": totals["n"] + sum((area / 4**c[0] for c in stalled if parts is not None), flint.fmpq(0)),
              "undecided": area - totals["h"] - fails}
     for name, value in found.items():
         require(_q(entry["areas"][name]) == value, f"the {name} area differs")
@@ -275,16 +294,18 @@ def verify(s: sympy.Expr, free: list[sympy.Symbol], arity: int, data: dict) -> d
     facts: dict[int, dict] = {}
     holds: dict[int, list[Cell]] = {}
     failing: set[Cell] = set()
+    stalled: set[Cell] = set()
     for k, entry in enumerate(levels):
         require(int(entry["level"]) == k, "the region's levels must be 0, 1, ... in order")
         try:
-            facts[k] = verify_level(parts[k], entry, box, depth, failing)
+            facts[k] = verify_level(parts[k], entry, box, depth, failing, stalled)
         except CertificateError as error:
             raise CertificateError(f"region, C^{k}: {error}") from None
         cells = _cells(entry, depth) if parts[k] is not None else []
         holds[k] = [c for c, t, _ in cells if t == "h"]
         if k == 0:
             failing = {c for c, t, _ in cells if t == "f"}
+        stalled |= {c for c, t, _ in cells if t == "n"}
     return {"box": box, "outer": outer, "levels": facts, "holds": holds}
 
 

@@ -88,6 +88,13 @@ def _overlap(region: dict) -> None:
     level["cells"].insert(1, level["cells"][0])
 
 
+def _below_noncontractive(region: dict) -> None:
+    """A level-1 noncontractive cell claimed again at level 2 (``q_2`` cannot contract where ``q_1`` does not)."""
+    cell = next(c for c in region["levels"][1]["cells"] if c.split()[3] == "n")
+    level = region["levels"][2]
+    level["cells"] = sorted(level["cells"] + [cell], key=lambda c: tuple(int(v) for v in c.split()[:3]))
+
+
 def _bump_area(region: dict) -> None:
     region["levels"][0]["areas"]["holds"] = "1/3"
 
@@ -108,6 +115,7 @@ CORRUPTIONS = {
     "failing polynomial": (_word_coefficient, "differs from det(r I - s T_w)"),
     "failing cell": (_failing_cell, "the word's polynomial is not negative on it"),
     "overlapping cells": (_overlap, "overlaps another"),
+    "noncontractive below": (_below_noncontractive, "overlaps a failing cell of level 0 or a noncontractive cell below"),
     "area": (_bump_area, "the holds area differs"),
     "box": (_flat_box, "zero area"),
     "smoothest member": (_far_member, "in no cell certified"),
@@ -135,13 +143,13 @@ def test_corruption_is_caught(row: tuple, name: str) -> None:
 
 
 def test_class_from_the_hoelder_certificate(row: tuple) -> None:
-    """The smoothest member's class: its Hoelder certificate bounds ``JSR(m / sigma^3) <= scale * gamma``;
-    below ``1/4`` (binary) the level-2 difference scheme ``4 m / sigma^3`` contracts (C^2), at ``1/4``
-    or above the class is its cell's level."""
+    """The smoothest member's class: its Hoelder certificate at power 4 bounds ``JSR(m / sigma^4) <=
+    scale * gamma``; below ``1/8`` (binary) the level-3 difference scheme ``8 m / sigma^4`` contracts
+    (C^3); at ``a^-(power-1)`` or above the class is its cell's level."""
     scheme, s, free, certificate = row
     holder = certificate["region"]["smoothest"]["holder"]
-    assert holder["power"] == 3 and Fraction(holder["scale"]) * Fraction(holder["piece"]["gamma"]) < Fraction(1, 4)
-    assert row_smoothness.verify_region(scheme, s, free, certificate["region"])["smoothest"]["class"] == 2
+    assert holder["power"] == 4 and Fraction(holder["scale"]) * Fraction(holder["piece"]["gamma"]) < Fraction(1, 8)
+    assert row_smoothness.verify_region(scheme, s, free, certificate["region"])["smoothest"]["class"] == 3
     assert region_check.holder_class(1, 3, 2, flint.fmpq(1, 4)) == 1
     assert region_check.holder_class(1, 3, 2, flint.fmpq(1, 4) - flint.fmpq(1, 10**9)) == 2
     assert region_check.holder_class(1, 2, 2, flint.fmpq(1, 8)) == 1  # power 2 says C^1 at most

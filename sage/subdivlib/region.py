@@ -12,15 +12,19 @@ The mask is affine in ``(x, y)``, hence so are ``q_k`` and its transition matric
   ``e, i``, ``T_e v_i = V_S c`` on ``n`` listed vertices with ``|c|_1 < 1`` (exact), so
   ``||T_e||_P < 1`` at the corners; ``T_e(x, y)`` is affine and the cell the convex hull of its
   corners, so ``||T_e||_P < 1`` on the whole cell and the JSR is ``< 1`` there (``C^k``). A polytope
-  serves many cells: the parent's and the latest ones are tried before a new one is built.
+  serves many cells: the parent's and the nearest ones are tried before a new one is built.
 - **fails** (a word ``w`` and a sign ``s = +-1``): ``g(x, y) = s^n det(s I - T_w(x, y))``; the curve
   ``g = 0`` is where ``s`` is an eigenvalue of ``T_w`` (algebraic). Where every Bernstein coefficient
   of ``g`` on a cell is negative, the curve misses the cell and ``g < 0`` on it: ``s T_w`` has a real
   eigenvalue ``> 1``, ``rho(T_w) > 1`` on the whole cell. At level 0, C^0 fails there; at ``k >= 1``
   the level-``k`` difference scheme does not contract (``n`` cells: a C^k failure only with stable
-  shifts); C^k fails wherever C^0 does.
+  shifts); C^k fails wherever C^0 does, and ``q_k`` does not contract wherever ``q_{k-1}`` does not
+  (Dyn 1992: the difference scheme of a convergent scheme contracts; ``q_k`` contracting makes
+  ``sigma q_k`` convergent, ``sigma q_{k-1}`` then C^1).
 - cells neither certified are split (balanced quadtree of dyadic cells, breadth first, sorted) down
-  to ``Limits.depth``; level ``k`` starts from the cells of level ``k - 1`` that do not fail, so its
+  to ``Limits.depth`` along the boundary of the level below and ``Limits.inner`` levels deeper inside
+  the cells certified there (where the level's own boundary runs); level ``k`` starts from the cells of level ``k - 1`` that are certified or
+  undecided (neither failing nor noncontractive), so its
   work stays inside the region of the level below and the undecided band along the boundaries.
 - the smoothest member: a float search for the smallest ``JSR(m / sigma^{k+1})`` over the cells
   certified at the highest level ``k``, then the Hoelder certificate of ``smoothness.holder`` on the
@@ -45,11 +49,13 @@ from .transition import DifferenceScheme, difference_scheme
 
 @dataclass(frozen=True)
 class Limits:
-    depth: int = 6  # quadtree levels below the box
+    depth: int = 6  # quadtree levels below the box, along the boundary of the level below
+    inner: int = 2  # further levels inside the cells certified at the level below (levels k >= 1)
     scan_length: int = 4  # words of the float JSR estimates at the corners
     fail_length: int = 4  # words tried for a failing cell
     max_vertices: int = 60
     max_builds: int = 60  # polytope constructions per level
+    neighbours: int = 6  # known polytopes tried on a cell, the nearest built first
     build_below: float = 0.95  # a polytope is built only where the estimates (corners, and all together) are below
     try_below: float = 0.995  # known polytopes are tried only where the corner estimates are below
     levels: int = 4  # C^0 .. C^3
@@ -149,9 +155,12 @@ def window(p0: Plane, box: list[list[Any]], points: int = 32, length: int = 5) -
     floats = p0.floats
     (bx0, bx1), (by0, by1) = [[float(v) for v in side] for side in box]
 
+    def below(mats: list[np.ndarray]) -> bool:  # a letter with rho >= 1 already decides it
+        return all(jsr.spectral_radius(m) < 1 for m in mats) and jsr.best_product(mats, length)[0] < 1
+
     def good(x0: float, x1: float, y0: float, y1: float) -> list[tuple[float, float]]:
         return [(x, y) for x in np.linspace(x0, x1, points) for y in np.linspace(y0, y1, points)
-                if jsr.best_product([c + x * a + y * b for c, a, b in floats], length)[0] < 1]
+                if below([c + x * a + y * b for c, a, b in floats])]
 
     found: list[tuple[float, float]] = []
     for radius in (4.0, 8.0, 16.0, 32.0, 64.0):  # until the points found stay off the border
@@ -178,6 +187,7 @@ class Polytope:
     ``corners[(x, y)] = bases[e][i]`` (``n`` vertex indices whose exact solution has 1-norm ``< 1``)."""
     vertices: list[list[int]]
     v: Any  # the vertices as a QQ matrix (columns)
+    centre: tuple[float, float]  # of the cell it was built for (a search order only)
     corners: dict[tuple[Any, Any], tuple[list[list[list[int]]], Any] | None] = field(default_factory=dict)
     inverses: dict = field(default_factory=dict)
     worst: tuple[int, int] | None = None  # the (e, i) whose float norm failed last
@@ -248,7 +258,8 @@ def build(p: Plane, corners: list[tuple[Any, Any]], limits: Limits) -> Polytope 
         return None
     vertices = contraction.rational_vertices(poly.vertices)
     v = matrix(QQ, vertices).transpose()
-    return Polytope(vertices, v) if v.rank() == v.nrows() else None
+    centre = (sum(float(x) for x, _ in corners) / 4, sum(float(y) for _, y in corners) / 4)
+    return Polytope(vertices, v, centre) if v.rank() == v.nrows() else None
 
 
 # ------------------------------------------------------------------------------------ failing words
@@ -263,8 +274,7 @@ class Word:
     word: tuple[int, ...]
     sign: int
     threshold: Any
-    g: Any  # in QQ[x, y]
-    coefficients: flint.fmpq_mat  # its coefficient matrix, rows the powers of x
+    coefficients: flint.fmpq_mat  # the coefficient matrix of g, rows the powers of x
 
     def value(self, x: float, y: float) -> float:
         """``g(x, y)`` in floating point (a filter only)."""
@@ -279,24 +289,39 @@ class Word:
         return self._floats
 
 
-def word_poly(p: Plane, word: tuple[int, ...], sign: int, threshold: Any, ring: Any) -> Any:
-    """``g = det(r I - s T_w(x, y))`` in ``QQ[x, y]``."""
-    X, Y = ring.gens()
-    m = identity_matrix(ring, p.size)
-    for e in word:
-        c, a, b = p.parts[e]
-        m = m * (c.change_ring(ring) + X * a.change_ring(ring) + Y * b.change_ring(ring))
-    return (threshold * identity_matrix(ring, p.size) - sign * m).det()
+def _fq(v: Any) -> flint.fmpq:
+    v = QQ(v)
+    return flint.fmpq(int(v.numerator()), int(v.denominator()))
 
 
-def coefficient_matrix(g: Any) -> flint.fmpq_mat:
-    """``A[i, j]`` the coefficient of ``x^i y^j`` (python-flint: the Bernstein tests are matrix products)."""
-    d = g.dict()
-    dx, dy = max(e[0] for e in d), max(e[1] for e in d)
-    a = flint.fmpq_mat(dx + 1, dy + 1)
-    for (i, j), c in d.items():
-        a[i, j] = flint.fmpq(int(c.numerator()), int(c.denominator()))
-    return a
+@lru_cache(maxsize=64)
+def _vandermonde_inverse(n: int) -> flint.fmpq_mat:
+    """The inverse of ``V[a, i] = a^i`` (``a, i = 0..n``): power coefficients from values at ``0..n``."""
+    return flint.fmpq_mat(n + 1, n + 1, [a**i for a in range(n + 1) for i in range(n + 1)]).inv()
+
+
+def word_poly(p: Plane, word: tuple[int, ...], sign: int, threshold: Any) -> flint.fmpq_mat:
+    """The coefficient matrix ``A[i, j]`` (of ``x^i y^j``) of ``g = det(r I - s T_w(x, y))``: ``g`` has
+    degree ``<= N = n |w|`` in each variable, so its values ``G`` at the integer points ``0..N`` squared
+    (exact determinants) give ``A = V^-1 G V^-T``; trailing zero rows and columns dropped."""
+    n = p.size
+    bound = n * len(word)
+    parts = [tuple(flint.fmpq_mat(n, n, [_fq(v) for v in m.list()]) for m in part) for part in p.parts]
+    r = flint.fmpq_mat(n, n, [_fq(threshold) if i == j else 0 for i in range(n) for j in range(n)])
+    values = flint.fmpq_mat(bound + 1, bound + 1)
+    for xv in range(bound + 1):
+        for yv in range(bound + 1):
+            m = None
+            for e in word:
+                c, a, b = parts[e]
+                step = c + a * xv + b * yv
+                m = step if m is None else m * step
+            values[xv, yv] = (r - m * sign).det()
+    inverse = _vandermonde_inverse(bound)
+    full = inverse * values * inverse.transpose()
+    rows = max(i for i in range(bound + 1) if any(full[i, j] != 0 for j in range(bound + 1)))
+    cols = max(j for j in range(bound + 1) if any(full[i, j] != 0 for i in range(bound + 1)))
+    return flint.fmpq_mat(rows + 1, cols + 1, [full[i, j] for i in range(rows + 1) for j in range(cols + 1)])
 
 
 @lru_cache(maxsize=4096)
@@ -375,7 +400,7 @@ class Level:
     polytopes: list[Polytope] = field(default_factory=list)
     words: list[Word] = field(default_factory=list)
     cells: dict[Cell, tuple[str, int]] = field(default_factory=dict)  # h (polytope) | f, n (word)
-    undecided: list[Cell] = field(default_factory=list)
+    undecided: list[tuple[Cell, int]] = field(default_factory=list)  # with their depth limits
     builds: int = 0
     exhausted: bool = False
 
@@ -394,24 +419,32 @@ class Search:
 
     def __init__(self, p: Plane, lv: Level, limits: Limits):
         self.p, self.lv, self.limits = p, lv, limits
-        self.ring = PolynomialRing(QQ, ["x", "y"])
         self.estimates: dict[tuple[Any, Any], float] = {}
         self.known: dict[tuple[tuple[int, ...], int], int] = {}
+        self.sides = (1.0, 1.0)  # the box's, set by run
 
     def rho(self, x: Any, y: Any) -> float:
+        """The float estimate of the JSR at a point (words up to ``Limits.scan_length``); where one
+        ``T_e`` already has ``rho > 1 + 1e-6`` that lower bound, which decides every comparison the
+        search makes (thresholds ``<= 1 + 1e-9``) as the estimate would."""
         if (x, y) not in self.estimates:
             mats = [c + float(x) * a + float(y) * b for c, a, b in self.p.floats]
-            self.estimates[(x, y)] = jsr.best_product(mats, self.limits.scan_length)[0]
+            single = max(jsr.spectral_radius(m) for m in mats)
+            self.estimates[(x, y)] = single if single > 1 + 1e-6 else jsr.best_product(mats, self.limits.scan_length)[0]
         return self.estimates[(x, y)]
 
     def holds(self, corners: list[tuple[Any, Any]], hint: int | None) -> int | None:
-        """A known polytope (the parent's, then the latest) contracting at the four corners (the
-        corner of largest estimate first), else a new one built there: within the count, and only where
+        """A known polytope (the parent's, then the ``Limits.neighbours`` built nearest, in units of the
+        box's sides) contracting at the four corners (the corner of largest estimate first), else a new
+        one built there: within the count, and only where
         the estimates leave a margin (``Limits.build_below``; nearer the boundary a polytope would need
         too many vertices)."""
         lv = self.lv
+        cx, cy = sum(float(x) for x, _ in corners) / 4, sum(float(y) for _, y in corners) / 4
         corners = sorted(corners, key=lambda c: -self.rho(*c))
-        order = ([hint] if hint is not None else []) + list(reversed(range(max(0, len(lv.polytopes) - 4), len(lv.polytopes))))
+        near = sorted(range(len(lv.polytopes)), key=lambda k: (((lv.polytopes[k].centre[0] - cx) / self.sides[0]) ** 2
+                                                               + ((lv.polytopes[k].centre[1] - cy) / self.sides[1]) ** 2, k))
+        order = ([hint] if hint is not None else []) + near[:self.limits.neighbours]
         for k in dict.fromkeys(order):
             if all(lv.polytopes[k].contracts_at(self.p, x, y) for x, y in corners):
                 return k
@@ -441,22 +474,22 @@ class Search:
         if found is None:
             return None
         if found not in self.known:
-            g = word_poly(self.p, found[0], found[1], found[2], self.ring)
-            lv.words.append(Word(found[0], found[1], found[2], g, coefficient_matrix(g)))
+            lv.words.append(Word(found[0], found[1], found[2], word_poly(self.p, *found)))
             self.known[found] = len(lv.words) - 1
         k = self.known[found]
         return k if negative_on(lv.words[k], x0, x1, y0, y1) else None
 
-    def run(self, box: list[list[Any]], start: list[Cell]) -> None:
-        """Breadth first from the ``start`` cells, splitting a cell neither certified down to the
-        depth limit (deterministic: cells in sorted order, every limit a count)."""
+    def run(self, box: list[list[Any]], start: list[tuple[Cell, int]]) -> None:
+        """Breadth first from the ``start`` cells (with their depth limits), splitting a cell neither
+        certified down to its limit (deterministic: cells in sorted order, every limit a count)."""
         lv = self.lv
+        self.sides = (float(box[0][1] - box[0][0]), float(box[1][1] - box[1][0]))
         fail_type = "f" if lv.level == 0 else "n"
-        queue: dict[int, list[tuple[Cell, int | None, int | None]]] = {}
-        for cell in start:
-            queue.setdefault(cell[0], []).append((cell, None, None))
-        for d in range(self.limits.depth + 1):
-            for cell, hp, hw in sorted(queue.get(d, []), key=lambda c: c[0]):
+        queue: dict[int, list[tuple[Cell, int, int | None, int | None]]] = {}
+        for cell, limit in start:
+            queue.setdefault(cell[0], []).append((cell, limit, None, None))
+        for d in range(self.limits.depth + self.limits.inner + 1):
+            for cell, limit, hp, hw in sorted(queue.get(d, []), key=lambda c: c[0]):
                 x0, x1, y0, y1 = bounds(box, cell)
                 corners = [(x, y) for x in (x0, x1) for y in (y0, y1)]
                 estimates = [self.rho(x, y) for x, y in corners]
@@ -470,15 +503,17 @@ class Search:
                     lv.cells[cell] = (fail_type, k)
                     continue
                 hw = k if k is not None else hw
-                if d == self.limits.depth:
-                    lv.undecided.append(cell)
+                if d >= limit:
+                    lv.undecided.append((cell, limit))
                 else:
                     _, i, j = cell
-                    queue.setdefault(d + 1, []).extend(((d + 1, 2 * i + a, 2 * j + b), hp, hw) for a in (0, 1) for b in (0, 1))
+                    queue.setdefault(d + 1, []).extend(((d + 1, 2 * i + a, 2 * j + b), limit, hp, hw)
+                                                       for a in (0, 1) for b in (0, 1))
 
 
-def decide_level(p: Plane | None, level: int, box: list[list[Any]], start: list[Cell], limits: Limits) -> Level:
-    """The cells of one level, from ``start`` (the cells not failing at the level below)."""
+def decide_level(p: Plane | None, level: int, box: list[list[Any]], start: list[tuple[Cell, int]], limits: Limits) -> Level:
+    """The cells of one level, from ``start`` (the cells certified or undecided at the level below, with
+    their depth limits)."""
     lv = Level(level, p is not None)
     if p is not None:
         Search(p, lv, limits).run(box, start)
@@ -489,9 +524,10 @@ def _area(box: list[list[Any]], cells: list[Cell]) -> Any:
     return sum(((box[0][1] - box[0][0]) * (box[1][1] - box[1][0]) / 4**d for d, _, _ in cells), QQ(0))
 
 
-def level_entry(lv: Level, box: list[list[Any]], inherited: Any) -> dict:
+def level_entry(lv: Level, box: list[list[Any]], inherited: Any, stalled: Any) -> dict:
     """The JSON form: only the polytopes and words some cell uses, renumbered in order; the corners
-    of a polytope only where a cell uses them. ``inherited``: the area of the level-0 failing cells."""
+    of a polytope only where a cell uses them. ``inherited``: the area of the level-0 failing cells;
+    ``stalled``: that of the noncontractive cells of the levels below."""
     used_p = sorted({r for t, r in lv.cells.values() if t == "h"})
     used_w = sorted({r for t, r in lv.cells.values() if t != "h"})
     pmap, wmap = {k: n for n, k in enumerate(used_p)}, {k: n for n, k in enumerate(used_w)}
@@ -507,18 +543,18 @@ def level_entry(lv: Level, box: list[list[Any]], inherited: Any) -> dict:
         "level": lv.level, "divisible": lv.divisible, "exhausted": lv.exhausted,
         "polytopes": [_polytope(lv.polytopes[k], corners[k]) for k in used_p],
         "words": [{"word": list(lv.words[k].word), "sign": lv.words[k].sign,
-                   "threshold": encode.rational(lv.words[k].threshold), "g": terms(lv.words[k].g)}
+                   "threshold": encode.rational(lv.words[k].threshold), "g": terms(lv.words[k].coefficients)}
                   for k in used_w],
         "cells": [f"{d} {i} {j} {t} {pmap[r] if t == 'h' else wmap[r]}" for (d, i, j), (t, r) in sorted(lv.cells.items())],
         "areas": {"holds": encode.rational(by["h"]), "fails": encode.rational(fails),
-                  "noncontractive": encode.rational(by["n"]),
+                  "noncontractive": encode.rational(by["n"] + stalled if lv.divisible else 0),
                   "undecided": encode.rational(total - by["h"] - fails)},
     }
 
 
-def terms(g: Any) -> list[list]:
-    """A polynomial of ``QQ[x, y]`` as sorted ``[[i, j], "c"]`` terms."""
-    return sorted([[int(e) for e in exps], encode.rational(c)] for exps, c in g.dict().items() if c != 0)
+def terms(a: flint.fmpq_mat) -> list[list]:
+    """A polynomial of ``QQ[x, y]`` (its coefficient matrix) as sorted ``[[i, j], "c"]`` terms."""
+    return [[[i, j], str(a[i, j])] for i in range(a.nrows()) for j in range(a.ncols()) if a[i, j] != 0]
 
 
 def _polytope(polytope: Polytope, corners: set) -> dict:
@@ -597,7 +633,7 @@ def line_scheme(scheme: Scheme, y: Any) -> Scheme:
 
 def region(scheme: Scheme, limits: Limits = Limits(), box: list[list[Any]] | None = None) -> dict:
     """The certificate's ``region``: box (given, or found by ``window``), the levels' cells (level
-    ``k`` starts from the cells of level ``k - 1`` that do not fail), the smoothest member."""
+    ``k`` starts from the cells of level ``k - 1`` that are certified or undecided), the smoothest member."""
     planes = [plane(scheme, k) for k in range(limits.levels)]
     if planes[0] is None:
         raise ValueError("the symbol is not divisible by sigma: no convergent member")
@@ -608,16 +644,19 @@ def region(scheme: Scheme, limits: Limits = Limits(), box: list[list[Any]] | Non
     if box is None:
         box = window(planes[0], b["box"] if b else [[QQ(-64), QQ(64)], [QQ(-64), QQ(64)]])
     levels: list[Level] = []
-    start: list[Cell] = [(0, 0, 0)]
+    start: list[tuple[Cell, int]] = [((0, 0, 0), limits.depth)]
     for k in range(limits.levels):
         lv = decide_level(planes[k], k, box, start, limits)
         levels.append(lv)
-        start = sorted([c for c, (t, _) in lv.cells.items() if t != "f"] + lv.undecided)
+        start = sorted([(c, limits.depth + limits.inner) for c, (t, _) in lv.cells.items() if t == "h"] + lv.undecided)
     inherited = _area(box, [c for c, (t, _) in levels[0].cells.items() if t == "f"])
+    stalled = [QQ(0)]
+    for lv in levels[:-1]:
+        stalled.append(stalled[-1] + (_area(box, [c for c, (t, _) in lv.cells.items() if t == "n"]) if lv.divisible else 0))
     return {"parameters": [str(g) for g in scheme.ring.gens()],
             "box": [[encode.rational(v) for v in side] for side in box],
             "outer": None if b is None else {"box": [[encode.rational(v) for v in side] for side in b["box"]],
                                              "matrix": b["strip_matrix"], "word": b["word"]},
-            "depth": limits.depth,
-            "levels": [level_entry(lv, box, inherited if lv.level else QQ(0)) for lv in levels],
+            "depth": limits.depth + limits.inner,
+            "levels": [level_entry(lv, box, inherited if lv.level else QQ(0), stalled[lv.level]) for lv in levels],
             "smoothest": smoothest(scheme, box, levels)}
