@@ -2,7 +2,7 @@
 picture stays small whatever the number of cells) by the highest level a certified cell gives each
 pixel (C^0 .. C^3), red where C^0 fails, white where undecided; the algebraic curves ``g = 0`` of the
 level-0 failing words where they cross the undecided band (sign changes on a grid); the axis slices
-(dashed); the smoothest member. Drawn with TikZ from the certificate's ``region``;
+(dashed); the smoothest member; a legend of the colours. Drawn with TikZ from the certificate's ``region``;
 :func:`region_figure` gives the ``tikzpicture``, :func:`write_region_pdf` a PDF file.
 """
 from __future__ import annotations
@@ -113,7 +113,7 @@ def region_figure(entry: dict, certificate: dict) -> str:
             for x, y in _curve_points(word["g"], box)  # the curves of the C^0 failures, in the undecided band
             if (min(int((y - y0) / (y1 - y0) * ROWS), ROWS - 1), min(int((x - x0) / (x1 - x0) * COLUMNS), COLUMNS - 1)) not in filled]
     for k in range(0, len(dots), 200):
-        lines.append(r"\fill[black] " + " ".join(f"{d} circle (0.15pt)" for d in dots[k:k + 200]) + ";")
+        lines.append(r"\fill[black] " + " ".join(f"{d} circle (0.25pt)" for d in dots[k:k + 200]) + ";")
     if x0 < 0 < x1:
         lines.append(rf"\draw[dashed] {pt(0, y0)} -- {pt(0, y1)};")
     if y0 < 0 < y1:
@@ -129,8 +129,13 @@ def region_figure(entry: dict, certificate: dict) -> str:
     for y in [y0, y1] + ([0.0] if y0 < 0 < y1 else []):
         lines.append(rf"\draw {pt(x0, y)} -- ++(-3pt,0) node[left, font=\footnotesize] {{${y:g}$}};")
     lines += [rf"\node[below=11pt] at {pt((x0 + x1) / 2, y0)} {{${_tex(p)}$}};",
-              rf"\node[rotate=90, anchor=south] at ({-1.1:.2f},{(y1 - y0) * sy / 2:.2f}) {{${_tex(q)}$}};",
-              r"\end{tikzpicture}"]
+              rf"\node[rotate=90, anchor=south] at ({-1.1:.2f},{(y1 - y0) * sy / 2:.2f}) {{${_tex(q)}$}};"]
+    keys = [(c, f"$C^{k}$ holds") for k, c in enumerate(COLOURS)] + [(FAILS, "$C^0$ fails"), (UNDECIDED, "undecided")]
+    for n, (fill, text) in enumerate(keys):  # the legend, one row under the axis label
+        left = n * WIDTH / len(keys)
+        lines.append(rf"\filldraw[fill={fill}, draw=black!50] ({left:.2f},-1.25) rectangle ++(0.3,0.25) "
+                     rf"node[right, black, font=\footnotesize, yshift=-3.5pt] {{{text}}};")
+    lines.append(r"\end{tikzpicture}")
     return "\n".join(lines) + "\n"
 
 
