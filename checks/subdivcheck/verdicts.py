@@ -130,11 +130,41 @@ def schemes_of(claim: Claim, schemes: dict[str, SchemeEntry]) -> SchemeEntry | d
 _LOADED: dict[str, Transcription] = {}
 
 
-def _check_in_worker(path: str, claim_id: str, proofs: Path) -> dict:
-    """One claim, in a worker process that loads (once) the transcription it belongs to."""
+def _check_in_worker(path: str, claim_ids: list[str], proofs: Path) -> list[dict]:
+    """A group of claims, in a worker process that loads (once) the transcription they belong to."""
     transcription = _LOADED.get(path) or _LOADED.setdefault(path, load(Path(path)))
-    claim = next(c for c in transcription.claims if c.id == claim_id)
-    return check_claim(claim, schemes_of(claim, transcription.schemes), proofs)
+    claims = {c.id: c for c in transcription.claims}
+    return [check_claim(claims[i], schemes_of(claims[i], transcription.schemes), proofs) for i in claim_ids]
+
+
+def _named(value: object) -> list[str]:
+    """Every string inside a claim's options (the claim ids it names among them)."""
+    if isinstance(value, dict):
+        return [s for v in value.values() for s in _named(v)]
+    if isinstance(value, list):
+        return [s for v in value for s in _named(v)]
+    return [value] if isinstance(value, str) else []
+
+
+def check_groups(claims: list[Claim]) -> list[list[Claim]]:
+    """The claims in groups checked by one worker each: a claim and the claims its options name (a
+    necessity claim and its criterion and continuity claims) share one group, so that a certificate
+    they share is verified once (``kinds.verified_once``); the largest groups first."""
+    parent = {c.id: c.id for c in claims}
+
+    def root(i: str) -> str:
+        while parent[i] != i:
+            i = parent[i]
+        return i
+
+    for claim in claims:
+        for name in _named(claim.options):
+            if name in parent and root(name) != root(claim.id):
+                parent[root(name)] = root(claim.id)
+    members: dict[str, list[Claim]] = {}
+    for claim in claims:
+        members.setdefault(root(claim.id), []).append(claim)
+    return sorted(members.values(), key=len, reverse=True)
 
 
 def run(papers: Path, proofs: Path, only: set[str] | None = None, jobs: int = 1,
@@ -154,12 +184,15 @@ def run(papers: Path, proofs: Path, only: set[str] | None = None, jobs: int = 1,
     claims = []
     if jobs > 1 and len(tasks) > 1:
         # workers re-read the transcriptions: sympy polynomials do not survive pickling intact
+        chosen = {id(c) for _, c in tasks}
         with ProcessPoolExecutor(max_workers=jobs) as pool:
-            futures = [pool.submit(_check_in_worker, str(t.path), c.id, proofs) for t, c in tasks]
+            futures = [pool.submit(_check_in_worker, str(t.path), [c.id for c in group], proofs)
+                       for t in transcriptions for group in check_groups([c for c in t.claims if id(c) in chosen])]
             try:
                 for future in as_completed(futures):
-                    claims.append(future.result())
-                    progress.done(claims[-1]["paper"])
+                    for entry in future.result():
+                        claims.append(entry)
+                        progress.done(entry["paper"])
             except BaseException:
                 for future in futures:
                     future.cancel()

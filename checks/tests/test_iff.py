@@ -3,8 +3,16 @@ instances of a necessity check are re-verified; corrupting either is caught by t
 an altered published value changes the verdict (ALTERATIONS in test_huang_kinds.py)."""
 from __future__ import annotations
 
-import pytest
+import copy
+import json
 
+import pytest
+from subdivcheck.exact import CertificateError
+from subdivcheck.kinds import smoothness
+from subdivcheck.transcription import load
+from subdivcheck.verdicts import check_groups
+
+from conftest import ROOT
 from test_huang_kinds import keep_only, set_in
 
 C = "huang2006:"
@@ -59,3 +67,19 @@ def test_verdicts_and_counterexample(workspace):
     assert v[C + "sec2.1.step4.sufficiency"]["verdict"] == "refuted"
     assert v[C + "thm1.only_if"]["verdict"] == "supported"
     assert v[C + "thm2.if"]["verdict"] == "open" and "Searched: three_point_ternary C^0" in v[C + "thm2.if"]["note"]
+
+
+def test_shared_certificates_are_verified_once_per_group():
+    """Theorem 1's 'only if' and the continuity and criterion claims it names are one worker's group;
+    there a certificate verified for one claim is not verified again for the other, while a copy
+    with any change (other content) is verified anew and caught."""
+    transcription = load(ROOT / "checks/papers/huang2006.toml")
+    group = next(g for g in check_groups(transcription.claims) if C + "thm1.only_if" in {c.id for c in g})
+    assert {C + "thm3.2", C + "thm3.2.criterion", C + "thm4.4"} <= {c.id for c in group}
+    scheme = transcription.schemes[next(c for c in group if c.id == C + "thm3.2").scheme]
+    certificate = json.loads((ROOT / "proofs/huang2006/thm3.2.json").read_text())
+    facts = smoothness.verify(scheme, certificate)
+    assert smoothness.verify(scheme, copy.deepcopy(certificate)) is facts
+    certificate["pieces"].pop(0)
+    with pytest.raises(CertificateError, match="the certified union differs"):
+        smoothness.verify(scheme, certificate)

@@ -4,7 +4,10 @@ functions itself (``@kind("name")``); ``registry()`` imports every module of the
 kind is one new function in one module, with no table elsewhere to keep in step."""
 from __future__ import annotations
 
+import functools
+import hashlib
 import importlib
+import json
 import pkgutil
 from typing import Any, Callable
 
@@ -31,6 +34,25 @@ def kind(name: str, references: tuple[str, ...] = ()) -> Callable[[Compare], Com
             REFERENCES[name] = references
         return function
     return register
+
+
+_VERIFIED: dict[tuple, Any] = {}
+
+
+def verified_once(verify: Callable[..., Any]) -> Callable[..., Any]:
+    """``verify(scheme, certificate, *args)``, run once per process for each scheme and certificate
+    content (sha256 of its canonical JSON): a claim that builds on another's certificate (necessity,
+    max_continuity, the method claims) gets the facts its source already verified, verified in full
+    the first time either claim is checked. The facts are shared: callers never mutate them."""
+    @functools.wraps(verify)
+    def once(scheme: Any, certificate: dict, *args: Any) -> Any:
+        digest = hashlib.sha256(json.dumps(certificate, sort_keys=True).encode()).hexdigest()
+        key = (verify.__module__, verify.__qualname__, scheme.key, scheme.parameter, scheme.arity,
+               repr(sorted(scheme.mask.items())), digest, repr(args))
+        if key not in _VERIFIED:
+            _VERIFIED[key] = verify(scheme, certificate, *args)
+        return _VERIFIED[key]
+    return once
 
 
 def registry() -> dict[str, Compare]:

@@ -18,6 +18,7 @@ from ..local import at, verify_charpoly
 from ..outcome import Outcome, decide, equals_algebraic, parse_constant, published_rational, prose, require, show, tex
 from ..values import structured
 from ..transcription import Claim, SchemeEntry, TranscriptionError
+from . import verified_once
 from .factorization import analyse
 from .structure import local_matrices, rebuild
 
@@ -55,6 +56,7 @@ def crossing_polys(f: sympy.Poly, radius: sympy.Rational, t: sympy.Symbol) -> li
             for e in (f.as_expr().subs(X, radius), f.as_expr().subs(X, -radius), circle)]
 
 
+@verified_once
 def verify(scheme: SchemeEntry, certificate: dict, radius: sympy.Rational | None = None) -> list:
     """Return the derived set: a list of ``("open", lower, upper)`` and ``("point", value)``.
 

@@ -33,6 +33,7 @@ from ..exact import Algebraic, CertificateError, fq
 from ..expr import Node, ParseError, rational, to_sympy
 from ..outcome import Outcome, equals_algebraic, show
 from ..transcription import Claim, SchemeEntry
+from . import verified_once
 from .criterion import parse_set, _set_tex
 
 Bivariate = tuple[flint.fmpq_poly, ...]  # chi(x, t) as its coefficients of x^0, x^1, ... in QQ[t]
@@ -336,6 +337,7 @@ def ceil4(x: flint.arb) -> str:
     return f"{int((x.upper() * 10**4).ceil().unique_fmpz()) / 10**4:.4f}"
 
 
+@verified_once
 def verify(scheme: SchemeEntry, certificate: dict) -> dict:
     """Re-verify everything; returns the certified facts."""
     level = int(certificate["level"])
