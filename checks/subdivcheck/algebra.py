@@ -7,7 +7,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from itertools import combinations
+from math import prod
 
+import flint
 import sympy
 
 from .exact import CertificateError, are_real_roots, flint_poly, q, rational_roots
@@ -34,6 +36,76 @@ def sparse(data: dict) -> sympy.Expr:
         return sympy.expand(total)
     except (KeyError, TypeError, ValueError, ParseError) as error:
         raise CertificateError(f"malformed sparse polynomial {data!r}: {error}") from None
+
+
+Ring = flint.fmpq_mpoly_ctx
+
+
+def ring(*exprs: sympy.Expr) -> Ring:
+    """``QQ[x_1, ..., x_n]`` over the free symbols of ``exprs`` other than ``z``, sorted by name."""
+    names = sorted({s.name for e in exprs for s in sympy.sympify(e).free_symbols} - {"z"})
+    return flint.fmpq_mpoly_ctx.get(tuple(names))
+
+
+def laurent(p: sympy.Expr, r: Ring) -> dict[int, flint.fmpq_mpoly]:
+    """The Laurent polynomial ``p = sum_k c_k z^k`` as ``{k: c_k}`` with ``c_k`` in the ring ``r``
+    (exact: the terms of the expansion, rational coefficients and integer exponents only)."""
+    names, result = r.names(), {}
+    for term in sympy.Add.make_args(sympy.expand(p)):
+        c, rest = term.as_coeff_Mul()
+        powers = rest.as_powers_dict() if rest != 1 else {}
+        require(c.is_Rational and all(b.is_Symbol and e.is_Integer for b, e in powers.items()),
+                f"not a Laurent polynomial with rational coefficients: {term}")
+        k = int(powers.pop(Z, 0))
+        exponents = tuple(int(powers.get(sympy.Symbol(n), 0)) for n in names)
+        require(len(powers) == sum(e != 0 for e in exponents) and min(exponents, default=0) >= 0,
+                f"not a polynomial in {names}: {term}")
+        coefficient = r.term(exp_vec=exponents, coeff=flint.fmpq(int(c.p), int(c.q)))
+        result[k] = result[k] + coefficient if k in result else coefficient
+    return {k: c for k, c in result.items() if not c.is_zero()}
+
+
+def polynomial(p: sympy.Expr, r: Ring) -> flint.fmpq_mpoly:
+    """A polynomial without ``z`` as an element of the ring ``r``."""
+    terms = laurent(p, r)
+    require(set(terms) <= {0}, f"not free of z: {p}")
+    return terms.get(0, r.constant(0))
+
+
+def expr(c: flint.fmpq_mpoly) -> sympy.Expr:
+    """A ring element back as an expanded sympy expression."""
+    symbols = [sympy.Symbol(n) for n in c.context().names()]
+    return sympy.Add(*(sympy.Rational(int(v.p), int(v.q)) * sympy.Mul(*(g**e for g, e in zip(symbols, exps) if e))
+                       for exps, v in c.to_dict().items()))
+
+
+def _taylor(p: sympy.Expr, point: int, factorial: bool):
+    """The Taylor coefficients ``p^(n)(point) / n!`` (the derivatives ``p^(n)(point)`` if
+    ``factorial``), ``n = 0, 1, ...``, of a Laurent polynomial ``p`` in ``z``, in ``QQ[others]``:
+    ``(z^k)^(n)(x) = k (k-1) ... (k-n+1) x^(k-n)`` for every integer ``k``."""
+    r = ring(p)
+    terms = laurent(p, r)
+    x, n = flint.fmpq(point), 0
+    while True:
+        scale = 1 if factorial else prod(range(1, n + 1))
+        yield sum((c * (x ** (k - n) * (prod(k - i for i in range(n)) // scale)) for k, c in terms.items()),
+                  r.constant(0))
+        n += 1
+
+
+def taylor(p: sympy.Expr, point: int, count: int, factorial: bool = False) -> list[sympy.Expr]:
+    """The first ``count`` coefficients of ``_taylor``."""
+    coefficients = _taylor(p, point, factorial)
+    return [expr(next(coefficients)) for _ in range(count)]
+
+
+def zero_order(p: sympy.Expr, point: int, limit: int = 64) -> tuple[int, sympy.Expr]:
+    """The order ``m`` of the zero of the Laurent polynomial ``p`` at ``point`` and the Taylor
+    coefficient ``p^(m)(point) / m!``."""
+    for m, c in zip(range(limit), _taylor(p, point, False)):
+        if not c.is_zero():
+            return m, expr(c)
+    raise CertificateError("multiplicity limit reached")
 
 
 def symbol(scheme: object) -> sympy.Expr:

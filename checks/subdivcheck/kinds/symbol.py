@@ -10,11 +10,13 @@ from __future__ import annotations
 
 from dataclasses import replace
 from functools import lru_cache
+from math import comb
 
 import sympy
 
 from .. import exact
-from ..algebra import check_solution, refinement_degree, same, sigma_multiplicity, sparse
+from ..algebra import (check_solution, expr, polynomial, refinement_degree, ring, same, sigma_multiplicity, sparse, taylor,
+                       zero_order)
 from ..expr import ParseError, parse, to_sympy
 from ..outcome import Outcome, decide_text, prose, require, show
 from ..scheme import base_expr, verify_symbol_mask  # noqa: F401  (base_expr: kinds/row_smoothness.py)
@@ -54,26 +56,12 @@ def derivatives(scheme: SchemeEntry, cofactor: sympy.Expr, count: int) -> list[s
     if scheme.family:
         f = scheme.family
         core = _family_derivatives(f["factor"], f["shift"], f["base"], f["index"], count)
-        b = _at_one(cofactor, count)
-        return [sympy.expand(sum(sympy.binomial(n, m) * core[n - m] * b[m] for m in range(n + 1)))
+        b = taylor(cofactor, 1, count, factorial=True)
+        r = ring(*core, *b)  # Leibniz: (core b)^(n) = sum binom(n, m) core^(n-m) b^(m)
+        core_r, b_r = [polynomial(e, r) for e in core], [polynomial(e, r) for e in b]
+        return [expr(sum((core_r[n - m] * b_r[m] * comb(n, m) for m in range(n + 1)), r.constant(0)))
                 for n in range(count)]
-    return _at_one(base_expr(scheme) * cofactor, count)
-
-
-def _at_one(p: sympy.Expr, count: int) -> list[sympy.Expr]:
-    """``[p(1), ..., p^(count-1)(1)]`` of a Laurent polynomial ``p`` in ``z``, term by term:
-    ``(z^k)^(n)(1) = k (k-1) ... (k-n+1)``."""
-    terms = [term.as_coeff_exponent(Z) for term in sympy.Add.make_args(sympy.expand(p))]
-    return [sympy.expand(sum((c * sympy.ff(k, n) for c, k in terms), sympy.Integer(0))) for n in range(count)]
-
-
-def multiplicity_at(p: sympy.Expr, point: int, limit: int = 64) -> tuple[int, sympy.Expr]:
-    """Order of the zero of the Laurent polynomial ``p`` at ``point`` and the next Taylor coefficient."""
-    for m in range(limit):
-        value = sympy.expand(sympy.diff(p, Z, m).subs(Z, point) / sympy.factorial(m))
-        if value != 0:
-            return m, value
-    raise exact.CertificateError("multiplicity limit reached")
+    return taylor(base_expr(scheme) * cofactor, 1, count, factorial=True)
 
 
 def laurent_low(p: sympy.Expr) -> int:
@@ -151,7 +139,7 @@ def _analyse_row(scheme: SchemeEntry, certificate: dict) -> dict:
         require([[exact.q(x) for x in end] for end in certificate["support"]]
                 == [[f["shift"] + min(exponents), -order], [f["shift"] + max(exponents), order]],
                 "support differs (per index j and constant)")
-        m, nxt = multiplicity_at(sympy.expand(bs * Z**order), -1)
+        m, nxt = zero_order(sympy.expand(bs * Z**order), -1)
         g = certificate["generation"]
         require(g["per_index"] == 1 and g["offset"] == m - 1, "generation degree differs")
         require(same(sparse(g["next"][0]), nxt), "generation defect differs")
@@ -160,7 +148,7 @@ def _analyse_row(scheme: SchemeEntry, certificate: dict) -> dict:
     s = sympy.expand(base_expr(scheme) * bs)
     require(same(sparse(certificate["symbol"]), s), "the symbol S with the solved parameters differs")
     low = laurent_low(s)
-    m, nxt = multiplicity_at(sympy.expand(s * Z**(-low)), -1)
+    m, nxt = zero_order(sympy.expand(s * Z**(-low)), -1)
     require(certificate["generation"]["offset"] == m - 1 and certificate["generation"]["per_index"] == 0,
             "generation degree differs")
     require(same(sparse(certificate["generation"]["next"][0]), nxt), "generation defect differs")
@@ -307,13 +295,13 @@ def compare_base(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcom
     require(certificate["reproduction"]["order"] == r and len(certificate["reproduction"]["next"]) == 1
             and same(sparse(certificate["reproduction"]["next"][0]), more[r + 1]), "order of a - 2 at 1 differs")
     if scheme.family:
-        m, nxt = multiplicity_at(sympy.Integer(1), -1)
+        m, nxt = zero_order(sympy.Integer(1), -1)
         generation = sympy.Symbol(scheme.family["index"]) * certificate["generation"]["per_index"] + m - 1
         require(certificate["generation"]["per_index"] == 1 and certificate["generation"]["offset"] == m - 1,
                 "generation degree differs")
     else:
         a = base_expr(scheme)
-        m, nxt = multiplicity_at(sympy.expand(a * Z**(-laurent_low(a))), -1)
+        m, nxt = zero_order(sympy.expand(a * Z**(-laurent_low(a))), -1)
         require(certificate["generation"]["offset"] == m - 1 and certificate["generation"]["per_index"] == 0,
                 "generation degree differs")
         require(certificate["refinement"]["degree"] == refinement(a, scheme.arity, sympy.Integer(0))[0],
@@ -370,7 +358,7 @@ def compare_lemma(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outco
         tau = d[1] / scheme.arity
         test = None
     if test is not None:
-        order, _ = multiplicity_at(test, 1)
+        order, _ = zero_order(test, 1)
         order -= 1
     else:
         ff = lambda k: sympy.prod([tau - l for l in range(k)])  # noqa: E731
