@@ -54,12 +54,12 @@ def laurent(p: sympy.Expr, r: Ring) -> dict[int, flint.fmpq_mpoly]:
     for term in sympy.Add.make_args(sympy.expand(p)):
         c, rest = term.as_coeff_Mul()
         powers = rest.as_powers_dict() if rest != 1 else {}
-        require(c.is_Rational and all(b.is_Symbol and e.is_Integer for b, e in powers.items()),
-                f"not a Laurent polynomial with rational coefficients: {term}")
+        if not (c.is_Rational and all(b.is_Symbol and e.is_Integer for b, e in powers.items())):
+            raise CertificateError(f"not a Laurent polynomial with rational coefficients: {term}")
         k = int(powers.pop(Z, 0))
         exponents = tuple(int(powers.get(sympy.Symbol(n), 0)) for n in names)
-        require(len(powers) == sum(e != 0 for e in exponents) and min(exponents, default=0) >= 0,
-                f"not a polynomial in {names}: {term}")
+        if len(powers) != sum(e != 0 for e in exponents) or min(exponents, default=0) < 0:
+            raise CertificateError(f"not a polynomial in {names}: {term}")
         coefficient = r.term(exp_vec=exponents, coeff=flint.fmpq(int(c.p), int(c.q)))
         result[k] = result[k] + coefficient if k in result else coefficient
     return {k: c for k, c in result.items() if not c.is_zero()}
@@ -68,7 +68,8 @@ def laurent(p: sympy.Expr, r: Ring) -> dict[int, flint.fmpq_mpoly]:
 def polynomial(p: sympy.Expr, r: Ring) -> flint.fmpq_mpoly:
     """A polynomial without ``z`` as an element of the ring ``r``."""
     terms = laurent(p, r)
-    require(set(terms) <= {0}, f"not free of z: {p}")
+    if not set(terms) <= {0}:
+        raise CertificateError(f"not free of z: {p}")
     return terms.get(0, r.constant(0))
 
 
