@@ -32,6 +32,10 @@ def q(value: Fraction | int | str | Any) -> sympy.Rational:
 
 def fq(value: Any) -> flint.fmpq:
     """Any exact rational (sympy, Fraction, int, canonical string) as an ``fmpq``."""
+    if isinstance(value, (int, flint.fmpz, flint.fmpq)) and not isinstance(value, bool):
+        return flint.fmpq(value)
+    if isinstance(value, sympy.Rational):
+        return flint.fmpq(int(value.p), int(value.q))
     f = value if isinstance(value, Fraction) else Fraction(str(value))
     return flint.fmpq(f.numerator, f.denominator)
 

@@ -64,6 +64,26 @@ def polys(rows: list[list[sympy.Expr]], parameter: sympy.Symbol) -> list[list[sy
     return [[sympy.Poly(e, parameter, domain=sympy.QQ) for e in row] for row in rows]
 
 
+def in_parameter(f: sympy.Poly, t: sympy.Symbol) -> list[flint.fmpq_poly]:
+    """``f(x, t) = sum_i c_i(t) x^i`` (``x`` the generator other than ``t``) as ``[c_0, c_1, ...]``
+    in ``QQ[t]``."""
+    place = f.gens.index(t) if t in f.gens else None
+    coefficients: dict[int, dict[int, flint.fmpq]] = {}
+    for monomial, c in f.as_dict().items():
+        i = sum(e for k, e in enumerate(monomial) if k != place)
+        j = monomial[place] if place is not None else 0
+        coefficients.setdefault(i, {})[j] = fq(c)
+    top = max(coefficients, default=-1)
+    return [flint.fmpq_poly([coefficients.get(i, {}).get(j, 0) for j in range(max(coefficients.get(i, {0: 0})) + 1)])
+            for i in range(top + 1)]
+
+
+def at_parameter(coefficients: list[flint.fmpq_poly], value: object) -> flint.fmpq_poly:
+    """``f(x, value)`` from ``in_parameter``."""
+    v = fq(value)
+    return flint.fmpq_poly([c(v) for c in coefficients])
+
+
 def at(entries: list[list[sympy.Poly]], value: sympy.Rational) -> flint.fmpq_mat:
     n, m = len(entries), len(entries[0]) if entries else 0
     return flint.fmpq_mat(n, m, [fq(e.eval(value) if not e.is_zero else 0) for row in entries for e in row])
@@ -75,8 +95,11 @@ def verify_charpoly(entries: list[list[sympy.Poly]], charpoly: sympy.Poly) -> No
     bound = len(entries) * max((e.degree() for row in entries for e in row if not e.is_zero), default=0)
     if charpoly.degree(x) != len(entries):
         raise CertificateError("characteristic polynomial of the wrong degree")
+    matrix = [[flint_poly(e) if not e.is_zero else flint.fmpq_poly(0) for e in row] for row in entries]
+    chi = in_parameter(charpoly, t)
+    n = len(entries)
     for k in range(bound + 1):
-        value = sympy.Rational(k)
-        claimed = flint_poly(sympy.Poly(charpoly.as_expr().subs(t, value), x, domain=sympy.QQ))
-        if claimed != at(entries, value).charpoly():
+        value = flint.fmpq(k)
+        at_k = flint.fmpq_mat(n, n, [e(value) for row in matrix for e in row])
+        if at_parameter(chi, value) != at_k.charpoly():
             raise CertificateError(f"characteristic polynomial differs from det(xI - M) at {t} = {k}")

@@ -5,8 +5,10 @@ import flint
 import pytest
 import sympy
 
+from subdivcheck.algebra import taylor, zero_order
 from subdivcheck.exact import Algebraic, CertificateError, algebraic, equal, schur_stable, sturm_count
 from subdivcheck.expr import ParseError, parse, to_sympy
+from subdivcheck.local import at_parameter, in_parameter, verify_charpoly
 from subdivcheck.outcome import equals_algebraic
 
 THETA = sympy.Symbol("theta")
@@ -80,3 +82,28 @@ def test_algebraic_equality_needs_a_common_root_not_overlapping_intervals():
     minus = algebraic({"poly": ["-2", "0", "1"], "interval": ["-3/2", "1/2"]})
     narrow = algebraic({"poly": ["-2", "0", "1"], "interval": ["7/5", "3/2"]})
     assert not equal(plus, minus) and equal(plus, narrow) and equal(narrow, plus)
+
+
+def test_taylor_coefficients_of_a_laurent_polynomial():
+    """p = a (z^-2 + z^2 - 2)/3 + z^3: p(1) = 1, p'(1) = 3, p''(1) = 6 + 8a/3; at z = -1 the
+    Taylor coefficients are -1, 3, -3 + 4a/3 (by hand, (z^k)^(n) = k (k-1) ... (k-n+1) z^(k-n))."""
+    z, a = sympy.symbols("z alpha1")
+    p = a * (z**-2 + z**2 - 2) / 3 + z**3
+    assert taylor(p, 1, 3, factorial=True) == [1, 3, 6 + 8 * a / 3]
+    assert taylor(p, -1, 3) == [-1, 3, -3 + 4 * a / 3]
+    assert zero_order((1 + z)**3 * (2 + a * z), -1) == (3, 2 - a)
+    with pytest.raises(CertificateError, match="not a Laurent polynomial with rational coefficients"):
+        taylor(sympy.sqrt(2) * z, 1, 2)
+
+
+def test_bivariate_evaluation_and_the_charpoly_check():
+    """``det(xI - M(t))`` for M = [[t, 1], [0, 2]] is x^2 - (t + 2) x + 2t; a changed coefficient is
+    caught at the first evaluation point where it differs (2t and 2t^2 agree at t = 0, 1)."""
+    x, t = sympy.symbols("x t")
+    chi = sympy.Poly(x**2 - (t + 2) * x + 2 * t, x, t, domain=sympy.QQ)
+    assert at_parameter(in_parameter(chi, t), sympy.Rational(1, 2)) == flint.fmpq_poly([1, -flint.fmpq(5, 2), 1])
+    entries = [[sympy.Poly(t, t, domain=sympy.QQ), sympy.Poly(1, t, domain=sympy.QQ)],
+               [sympy.Poly(0, t, domain=sympy.QQ), sympy.Poly(2, t, domain=sympy.QQ)]]
+    verify_charpoly(entries, chi)
+    with pytest.raises(CertificateError, match="differs from det\\(xI - M\\) at t = 2"):
+        verify_charpoly(entries, sympy.Poly(x**2 - (t + 2) * x + 2 * t**2, x, t, domain=sympy.QQ))

@@ -14,7 +14,7 @@ import sympy
 
 from .. import exact
 from ..exact import Algebraic, roots_inside
-from ..local import at, verify_charpoly
+from ..local import at, at_parameter, in_parameter, verify_charpoly
 from ..outcome import Outcome, decide, equals_algebraic, parse_constant, published_rational, prose, require, show, tex
 from ..values import structured
 from ..transcription import Claim, SchemeEntry, TranscriptionError
@@ -26,7 +26,7 @@ X = sympy.Symbol("x")
 
 
 def _flint_at(f: sympy.Poly, t: sympy.Symbol, value: sympy.Rational) -> flint.fmpq_poly:
-    return exact.flint_poly(sympy.Poly(f.as_expr().subs(t, value), X, domain=sympy.QQ))
+    return at_parameter(in_parameter(f, t), value)
 
 
 def leading(arity: int, level: int) -> sympy.Expr:
