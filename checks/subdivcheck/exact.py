@@ -9,6 +9,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from decimal import Decimal, InvalidOperation
 from fractions import Fraction
+from functools import lru_cache
 from math import gcd
 from typing import Any
 
@@ -93,16 +94,25 @@ def _primitive(p: flint.fmpq_poly) -> flint.fmpq_poly:
     return flint.fmpq_poly(numerator) / content if content != 0 else p
 
 
-def sturm_count(p: flint.fmpq_poly, lo: flint.fmpq, hi: flint.fmpq) -> int:
-    """Number of distinct real roots of ``p`` in the half-open interval ``(lo, hi]``. Each term of
-    the Sturm sequence is scaled by a positive rational to primitive integer coefficients (the signs,
-    hence the counts, are unchanged; the coefficients stay small)."""
+@lru_cache(maxsize=8192)
+def _sturm_sequence(coefficients: tuple[flint.fmpq, ...]) -> tuple[flint.fmpq_poly, ...]:
+    """The Sturm sequence of the polynomial with these coefficients (one per polynomial and process:
+    the root isolation of parametric ends counts on many intervals of the same polynomials)."""
+    p = flint.fmpq_poly(list(coefficients))
     sequence = [_primitive(p), _primitive(p.derivative())]
     while sequence[-1].degree() > 0:
         remainder = -(sequence[-2] % sequence[-1])
         if remainder == 0:
             break
         sequence.append(_primitive(remainder))
+    return tuple(sequence)
+
+
+def sturm_count(p: flint.fmpq_poly, lo: flint.fmpq, hi: flint.fmpq) -> int:
+    """Number of distinct real roots of ``p`` in the half-open interval ``(lo, hi]``. Each term of
+    the Sturm sequence is scaled by a positive rational to primitive integer coefficients (the signs,
+    hence the counts, are unchanged; the coefficients stay small)."""
+    sequence = _sturm_sequence(tuple(p.coeffs()))
 
     def changes(x: flint.fmpq) -> int:
         signs = [s for s in (sign(f(x)) for f in sequence) if s != 0]
