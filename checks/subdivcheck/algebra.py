@@ -165,8 +165,19 @@ def special_values(remainder: sympy.Poly, parameter: str) -> list[sympy.Rational
     return [q(str(r)) for r in roots]
 
 
+_ANALYSED: dict[tuple, tuple[Extraction, dict[sympy.Rational, Extraction]]] = {}
+
+
 def analyse(scheme: object) -> tuple[Extraction, dict[sympy.Rational, Extraction]]:
-    """The generic extraction and the extraction at each special value (substituted first)."""
+    """The generic extraction and the extraction at each special value (substituted first); once per
+    mask, arity and parameter in a process (the result is shared: callers never mutate it)."""
+    key = (scheme.arity, scheme.parameter, repr(sorted(scheme.mask.items())))
+    if key not in _ANALYSED:
+        _ANALYSED[key] = _analyse(scheme)
+    return _ANALYSED[key]
+
+
+def _analyse(scheme: object) -> tuple[Extraction, dict[sympy.Rational, Extraction]]:
     m = symbol(scheme)
     generic, remainder = extract(m, scheme.arity, scheme.parameter)
     t = sympy.Symbol(scheme.parameter)
