@@ -8,6 +8,8 @@ at ``D + 1`` points holds identically.
 """
 from __future__ import annotations
 
+from collections.abc import Callable, Sequence
+
 import flint
 import sympy
 
@@ -78,7 +80,7 @@ def in_parameter(f: sympy.Poly, t: sympy.Symbol) -> list[flint.fmpq_poly]:
             for i in range(top + 1)]
 
 
-def at_parameter(coefficients: list[flint.fmpq_poly], value: object) -> flint.fmpq_poly:
+def at_parameter(coefficients: Sequence[flint.fmpq_poly], value: object) -> flint.fmpq_poly:
     """``f(x, value)`` from ``in_parameter``."""
     v = fq(value)
     return flint.fmpq_poly([c(v) for c in coefficients])
@@ -89,17 +91,24 @@ def at(entries: list[list[sympy.Poly]], value: sympy.Rational) -> flint.fmpq_mat
     return flint.fmpq_mat(n, m, [fq(e.eval(value) if not e.is_zero else 0) for row in entries for e in row])
 
 
-def verify_charpoly(entries: list[list[sympy.Poly]], charpoly: sympy.Poly) -> None:
-    """``charpoly(x, t) == det(x I - M(t))`` exactly (evaluation at enough points)."""
-    x, t = charpoly.gens
-    bound = len(entries) * max((e.degree() for row in entries for e in row if not e.is_zero), default=0)
-    if charpoly.degree(x) != len(entries):
+def identical_charpoly(chi: Sequence[flint.fmpq_poly], size: int, bound: int,
+                       matrix_at: Callable[[flint.fmpq], flint.fmpq_mat], what: str, t: object) -> None:
+    """``chi(x, t) = det(x I - M(t))`` identically, for ``chi`` given by ``in_parameter`` and a matrix
+    ``M(t)`` of ``size`` whose characteristic polynomial has ``t``-degree at most ``bound``: both sides
+    have ``t``-degree at most ``bound``, so equality at ``t = 0, ..., bound`` is an identity. The one
+    characteristic-polynomial check of the checker (local matrices, products of transition matrices)."""
+    if len(chi) - 1 != size:
         raise CertificateError("characteristic polynomial of the wrong degree")
-    matrix = [[flint_poly(e) if not e.is_zero else flint.fmpq_poly(0) for e in row] for row in entries]
-    chi = in_parameter(charpoly, t)
-    n = len(entries)
     for k in range(bound + 1):
-        value = flint.fmpq(k)
-        at_k = flint.fmpq_mat(n, n, [e(value) for row in matrix for e in row])
-        if at_parameter(chi, value) != at_k.charpoly():
-            raise CertificateError(f"characteristic polynomial differs from det(xI - M) at {t} = {k}")
+        if at_parameter(chi, k) != matrix_at(flint.fmpq(k)).charpoly():
+            raise CertificateError(f"{what} at {t} = {k}")
+
+
+def verify_charpoly(entries: list[list[sympy.Poly]], charpoly: sympy.Poly) -> None:
+    """``charpoly(x, t) == det(x I - M(t))`` for a local matrix with entries in ``QQ[t]``."""
+    x, t = charpoly.gens
+    n = len(entries)
+    bound = n * max((e.degree() for row in entries for e in row if not e.is_zero), default=0)
+    matrix = [flint_poly(e) if not e.is_zero else flint.fmpq_poly(0) for row in entries for e in row]
+    identical_charpoly(in_parameter(charpoly, t), n, bound, lambda v: flint.fmpq_mat(n, n, [e(v) for e in matrix]),
+                       "characteristic polynomial differs from det(xI - M)", t)

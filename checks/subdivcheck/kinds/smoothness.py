@@ -31,6 +31,7 @@ from ..difference import (Difference, difference, divide, mask_polys, not_stable
                           verify_piece, word_product)
 from ..exact import Algebraic, CertificateError, fq
 from ..expr import Node, ParseError, rational, to_sympy
+from ..local import at_parameter, identical_charpoly
 from ..outcome import Outcome, equals_algebraic, show
 from ..transcription import Claim, SchemeEntry
 from . import verified_once
@@ -68,10 +69,6 @@ def univariate(data: dict, t: sympy.Symbol) -> flint.fmpq_poly:
     return _univariate(data.get("coeffs"), f"in {t}")
 
 
-def _x_degree(chi: Bivariate) -> int:
-    return len(chi) - 1
-
-
 def _times(a: Bivariate, b: Bivariate) -> Bivariate:
     """The product of two polynomials in ``x`` over QQ[t]."""
     if not a or not b:
@@ -83,29 +80,20 @@ def _times(a: Bivariate, b: Bivariate) -> Bivariate:
     return tuple(result)
 
 
-def _charpoly_at(chi: Bivariate, value: object) -> flint.fmpq_poly:
-    """``chi(x, value)`` (exact, coefficient by coefficient)."""
-    at = value if isinstance(value, flint.fmpq) else fq(value)
-    return flint.fmpq_poly([c(at) for c in chi])
-
-
 def verify_charpoly(d: Difference, word: list[int], chi: Bivariate, t: sympy.Symbol) -> None:
-    """``chi(x, t) = det(x I - T_w(t))``: both sides have ``t``-degree at most ``n |w| deg``, so equality
-    at that many points plus one is an identity."""
-    require(_x_degree(chi) == d.size, "characteristic polynomial of the wrong degree")
-    bound = d.size * len(word) * max(d.degree, 0)
-    for k in range(bound + 1):
-        require(_charpoly_at(chi, flint.fmpq(k)) == word_product(d, word, flint.fmpq(k)).charpoly(),
-                f"characteristic polynomial of T_{word} differs at {t} = {k}")
+    """``chi(x, t) = det(x I - T_w(t))`` (``local.identical_charpoly``; ``t``-degree at most
+    ``n |w| deg``)."""
+    identical_charpoly(chi, d.size, d.size * len(word) * max(d.degree, 0), lambda v: word_product(d, word, v),
+                       f"characteristic polynomial of T_{word} differs", t)
 
 
 def _resultant_check(f: Bivariate, circle: flint.fmpq_poly, t: sympy.Symbol) -> None:
     """``circle(t) = Res_x(f, x^n f(1/x))``, checked at ``2 n D + 1`` points where ``f(0; t) != 0``."""
-    n = _x_degree(f)
+    n = (len(f) - 1)
     degree = max((c.degree() for c in f), default=0)
     needed, k = 2 * n * max(degree, 0) + 1, 0
     while needed:
-        specialised = _charpoly_at(f, flint.fmpq(k))
+        specialised = at_parameter(f, flint.fmpq(k))
         constant = specialised.coeffs()[0] if specialised.coeffs() else flint.fmpq(0)
         if constant != 0:
             reverse = flint.fmpq_poly(list(reversed(specialised.coeffs())))
@@ -136,7 +124,7 @@ def _verify_refutation(d: Difference, entry: dict, t: sympy.Symbol) -> tuple[Biv
     factors = [(bivariate(f["factor"], t), int(f["multiplicity"])) for f in entry["factors"]]
     product: Bivariate = (flint.fmpq_poly([1]),)
     for f, e in factors:
-        require(_x_degree(f) >= 1 and f[-1] == 1 and e >= 1, "factors must be monic in x")
+        require((len(f) - 1) >= 1 and f[-1] == 1 and e >= 1, "factors must be monic in x")
         for _ in range(e):
             product = _times(product, f)
     require(product == chi, f"the factors of det(xI - T_{word}) do not multiply back")
@@ -147,7 +135,7 @@ def _verify_refutation(d: Difference, entry: dict, t: sympy.Symbol) -> tuple[Biv
         require(plus == sum(f, flint.fmpq_poly([])), "f(1) differs")
         require(minus == sum((g if i % 2 == 0 else -g for i, g in enumerate(f)), flint.fmpq_poly([])),
                 "f(-1) differs")
-        if f[0] == 0 and _x_degree(f) == 1:
+        if f[0] == 0 and (len(f) - 1) == 1:
             require(circle == 1, "Res(x, 1) is 1")
         else:
             _resultant_check(f, circle, t)
@@ -166,7 +154,7 @@ def _verify_refutation(d: Difference, entry: dict, t: sympy.Symbol) -> tuple[Biv
         sample = _fmpq(cell["sample"])
         require((lower is None or lower.hi < sample) and (upper is None or sample < upper.lo),
                 f"sample {sample} is not inside its cell")
-        at_sample = _charpoly_at(chi, sample)
+        at_sample = at_parameter(chi, sample)
         holds = everywhere or not_stable(at_sample)
         require(holds == cell["refuted"], f"decision at sample {sample} differs")
         if holds and not everywhere:
@@ -209,7 +197,7 @@ class Number:
                 mid = (lo + hi) / 2
                 if a.poly(mid) == 0:
                     return _frac(mid), _frac(mid)
-                lo, hi = (lo, mid) if _sign(a.poly(lo)) != _sign(a.poly(mid)) else (mid, hi)
+                lo, hi = (lo, mid) if exact.sign(a.poly(lo)) != exact.sign(a.poly(mid)) else (mid, hi)
             return _frac(lo), _frac(hi)
         if self.value.is_Rational:
             r = Fraction(int(self.value.p), int(self.value.q))
@@ -221,10 +209,6 @@ class Number:
 
 def _frac(v: flint.fmpq) -> Fraction:
     return Fraction(int(v.p), int(v.q))
-
-
-def _sign(v: flint.fmpq) -> int:
-    return (v > 0) - (v < 0)
 
 
 def less(a: Number, b: Number) -> bool:
@@ -292,7 +276,7 @@ def holder_bounds(scheme: SchemeEntry, entry: dict) -> tuple[flint.arb, flint.ar
     chi = bivariate(entry["charpoly"], t)
     verify_charpoly(d, word, chi, t)
     radius = fq(exact.q(entry["radius"]))
-    require(radius > 0 and not exact.roots_inside(_charpoly_at(chi, 0), radius),
+    require(radius > 0 and not exact.roots_inside(at_parameter(chi, 0), radius),
             f"rho(T_w) >= {radius} does not hold")
     scale = fq(exact.q(entry["scale"]))
     require(scale > 0, "the scale must be positive")
@@ -424,7 +408,7 @@ def refutations_in(facts: dict, name: str, lo: Number | None, hi: Number | None)
         if not meets([lo, a], [hi, b]):
             continue
         w = witness([lo, a], [hi, b])
-        at = _charpoly_at(chi, w)
+        at = at_parameter(chi, w)
         require(not_stable(at), f"rho(T_w) >= 1 fails at the witness {w}")
         outside = outside_count(at)
         count = f"{outside} eigenvalue(s)" if outside is not None else "an eigenvalue"
