@@ -22,14 +22,21 @@ from subdivcheck import verdicts  # noqa: E402
 
 
 class Workspace:
-    """``papers/``, ``proofs/`` and ``build/`` copied into a temporary folder."""
+    """``papers/`` copied and ``proofs/`` linked into a temporary folder (a certificate is copied
+    when a test asks for its path: ``certificate``), and ``build/``."""
 
     def __init__(self, base: Path):
         self.papers = base / "papers"
         self.proofs = base / "proofs"
         self.out = base / "build" / "verdicts.json"
         shutil.copytree(ROOT / "checks" / "papers", self.papers)
-        shutil.copytree(ROOT / "proofs", self.proofs)
+        for source in sorted((ROOT / "proofs").rglob("*")):  # 19 MB: linked, not copied, per test
+            target = self.proofs / source.relative_to(ROOT / "proofs")
+            if source.is_dir():
+                target.mkdir(parents=True)
+            else:
+                target.parent.mkdir(parents=True, exist_ok=True)
+                target.symlink_to(source)
 
     def check(self, *only: str) -> int:
         """Run the checker on the copy: on the given claims only (fast), or on all of them."""
@@ -41,8 +48,15 @@ class Workspace:
         return {c["id"]: c for c in json.loads(self.out.read_text())["claims"]}
 
     def certificate(self, claim_id: str) -> Path:
+        """The path of a claim's certificate in the copy, made a file of its own (no longer a link
+        to the repository's proofs/) so that a test may change it."""
         paper, place = claim_id.split(":", 1)
-        return self.proofs / paper / f"{place}.json"
+        path = self.proofs / paper / f"{place}.json"
+        if path.is_symlink():
+            data = path.read_bytes()
+            path.unlink()
+            path.write_bytes(data)
+        return path
 
     def reject(self, claim_id: str, change: Callable[[dict], None], check: str,
                capsys: pytest.CaptureFixture[str]) -> None:

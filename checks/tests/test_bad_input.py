@@ -3,6 +3,8 @@ from __future__ import annotations
 
 import pytest
 
+from conftest import ROOT
+
 BAD = {
     "toml syntax": ('[paper]', '[paper', "TOML syntax error"),
     "expression syntax": ('"2*theta", "-theta"', '"2*theta +* 1", "-theta"', "huang2006:sec2.2.four_point.eigenvalues"),
@@ -33,3 +35,11 @@ def test_bad_transcription(workspace, capsys, name):
     assert "huang2006.toml" in message or "huang2006:" in message, message
     assert expected in message, message
     assert workspace.out.read_bytes() == before
+
+
+def test_a_workspace_edit_never_reaches_the_repository(workspace):
+    """The workspace links proofs/ (conftest.Workspace); changing a certificate there copies it first."""
+    original = (ROOT / "proofs" / "huang2006" / "thm3.2.json").read_bytes()
+    workspace.edit_certificate("huang2006:thm3.2", lambda d: d.update(level=7))
+    assert workspace.certificate("huang2006:thm3.2").read_bytes() != original
+    assert (ROOT / "proofs" / "huang2006" / "thm3.2.json").read_bytes() == original
