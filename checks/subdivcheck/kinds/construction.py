@@ -15,7 +15,7 @@ from .. import exact
 from ..algebra import sigma, sparse
 from ..outcome import Outcome, decide, require, show
 from ..transcription import Claim, SchemeEntry, TranscriptionError, expression
-from . import kind
+from . import kind, verified_once
 
 Z = sympy.Symbol("z")
 
@@ -112,6 +112,7 @@ def huang_d_index0(mask: list[sympy.Expr], arity: int, k: int, mu: sympy.Symbol)
     return [sympy.expand(arity**k * c) for c in coeffs]
 
 
+@verified_once
 def verify(scheme: SchemeEntry, certificate: dict) -> dict:
     r = dict(rerun(scheme))
     a = r["arity"]

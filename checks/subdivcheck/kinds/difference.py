@@ -22,7 +22,7 @@ from ..outcome import Outcome, decide, require, show
 from ..scheme import verify_mask, width
 from ..transcription import Claim, SchemeEntry, TranscriptionError, expression, formula
 from ..values import structured
-from . import kind
+from . import kind, verified_once
 
 X, Z = sympy.Symbol("x"), sympy.Symbol("z")
 
@@ -138,6 +138,7 @@ def _check_levels(scheme: SchemeEntry, listed: list[dict], k_max: int, value: sy
     return results
 
 
+@verified_once
 def verify_spectrum(scheme: SchemeEntry, certificate: dict) -> list[dict]:
     generic, special = analyse(scheme)
     require(certificate["k_generic"] == generic.k, "k_generic differs")
@@ -195,6 +196,7 @@ def compare_spectrum(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Ou
 
 # ------------------------------------------------------------------------------ Remark 1 (Romani)
 
+@verified_once
 def verify_romani(scheme: SchemeEntry, certificate: dict) -> list[dict]:
     a, t = scheme.arity, sympy.Symbol(scheme.parameter)
     generic, _ = analyse(scheme)
