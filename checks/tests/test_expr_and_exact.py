@@ -8,6 +8,7 @@ import sympy
 from subdivcheck.algebra import taylor, zero_order
 from subdivcheck.exact import Algebraic, CertificateError, algebraic, equal, schur_stable, sturm_count
 from subdivcheck.expr import ParseError, parse, to_sympy
+from subdivcheck.kinds.spectrum import X, roots_of
 from subdivcheck.local import at_parameter, in_parameter, verify_charpoly
 from subdivcheck.outcome import equals_algebraic
 
@@ -107,3 +108,10 @@ def test_bivariate_evaluation_and_the_charpoly_check():
     verify_charpoly(entries, chi)
     with pytest.raises(CertificateError, match="differs from det\\(xI - M\\) at t = 2"):
         verify_charpoly(entries, sympy.Poly(x**2 - (t + 2) * x + 2 * t**2, x, t, domain=sympy.QQ))
+
+
+def test_closed_form_eigenvalues_without_a_solver():
+    """The roots of x^2 - x - 1 are (1 +- sqrt(5))/2, of 2x - 1 the value 1/2 (kinds/spectrum.py)."""
+    golden = sympy.Poly(X**2 - X - 1, X, domain=sympy.QQ)
+    assert roots_of(golden, 1) == sorted([(1 - sympy.sqrt(5)) / 2, (1 + sympy.sqrt(5)) / 2], key=sympy.default_sort_key)
+    assert roots_of(sympy.Poly(2 * X - 1, X, domain=sympy.QQ), 2) == [sympy.Rational(1, 2)] * 2

@@ -18,10 +18,18 @@ X = sympy.Symbol("x")
 
 
 def roots_of(factor: sympy.Poly, multiplicity: int) -> list[sympy.Expr]:
-    """Closed forms of the roots of a factor of degree <= 2 (in ``x``), repeated; else a label."""
+    """Closed forms of the roots of a factor of degree <= 2 (in ``x``), repeated; else a label. The
+    factors are irreducible (``verify_factors``), so a quadratic ``c2 x^2 + c1 x + c0`` has the two roots
+    ``(-c1 +- sqrt(c1^2 - 4 c2 c0)) / (2 c2)``, substituted back below (nothing is solved)."""
     f = sympy.Poly(factor.as_expr(), X)
     if f.degree() <= 2:
-        roots = sympy.roots(f, X, multiple=True)
+        c = f.all_coeffs()
+        if len(c) == 3:
+            root = sympy.sqrt(c[1]**2 - 4 * c[0] * c[2])
+            roots = [(-c[1] - root) / (2 * c[0]), (-c[1] + root) / (2 * c[0])]
+        else:
+            roots = [-c[1] / c[0]] if len(c) == 2 else []
+        require(all(sympy.expand(f.as_expr().subs(X, r)) == 0 for r in roots), "a closed-form root is no root")
         return sorted((sympy.simplify(r) for r in roots), key=sympy.default_sort_key) * multiplicity
     return [sympy.Function("RootOf")(factor.as_expr())] * (multiplicity * f.degree())
 
