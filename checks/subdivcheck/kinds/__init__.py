@@ -17,12 +17,6 @@ COMPARE: dict[str, Compare] = {}
 #: claim named) whose certificates the checker reads and passes on as ``referenced``
 REFERENCES: dict[str, tuple[str, ...]] = {}
 
-#: the smoothness family's kinds, registered here until their modules carry ``@kind`` (module, function)
-_PENDING = {"eigenvalues": ("spectrum", "compare"), "special_eigenvalues": ("spectrum", "compare_special"),
-            "criterion": ("criterion", "compare"), "special_criterion": ("criterion", "compare_special"),
-            "continuity": ("smoothness", "compare"), "special_continuity": ("point_smoothness", "compare"),
-            "row_continuity": ("row_smoothness", "compare")}
-
 
 def kind(name: str, references: tuple[str, ...] = ()) -> Callable[[Compare], Compare]:
     """Register ``function`` as the check of claims of kind ``name``."""
@@ -59,7 +53,4 @@ def registry() -> dict[str, Compare]:
     """Every registered kind (importing each module of the package registers its kinds)."""
     for module in pkgutil.iter_modules(__path__):
         importlib.import_module(f"{__name__}.{module.name}")
-    for name, (module, function) in _PENDING.items():
-        if name not in COMPARE:
-            COMPARE[name] = getattr(importlib.import_module(f"{__name__}.{module}"), function)
     return COMPARE

@@ -18,7 +18,7 @@ from ..local import at, at_parameter, in_parameter, verify_charpoly
 from ..outcome import Outcome, decide, equals_algebraic, parse_constant, published_rational, prose, require, show, tex
 from ..values import structured
 from ..transcription import Claim, SchemeEntry, TranscriptionError
-from . import verified_once
+from . import kind, verified_once
 from .factorization import analyse
 from .structure import local_matrices, rebuild
 
@@ -197,6 +197,7 @@ def same_set(published: list[tuple], derived: list) -> bool:
     return True
 
 
+@kind("criterion")
 def compare(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome:
     derived = verify(scheme, certificate)
     where = f"{claim.id}: published.set"
@@ -213,10 +214,10 @@ def compare(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome:
                      f"Step 4 at level {level} holds exactly on {prose(derived_set)}, not on the printed set "
                      f"({how}).")
     return Outcome(outcome.verdict, str(claim.published["set"]), structured(derived_set, scheme.parameter),
-                   _set_tex(published), tex(derived_set), outcome.note)
+                   set_tex(published), tex(derived_set), outcome.note)
 
 
-def _set_tex(components: list[tuple]) -> str:
+def set_tex(components: list[tuple]) -> str:
     from ..expr import to_sympy
 
     if not components:
@@ -229,6 +230,7 @@ def _set_tex(components: list[tuple]) -> str:
     return r" \cup ".join(parts)
 
 
+@kind("special_criterion")
 def compare_special(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome:
     """The highest level at which Step 4 holds at a special parameter value."""
     generic, special = analyse(scheme)

@@ -20,10 +20,6 @@ from . import criterion, kind
 X = sympy.Symbol("x")
 
 
-def _set_from_certificate(scheme: SchemeEntry, body: dict, radius: sympy.Rational | None = None) -> list:
-    return criterion.verify(scheme, body, radius)
-
-
 # ------------------------------------------------------------------- Step 4 as printed (Section 2.1)
 
 @kind("step4")

@@ -18,6 +18,7 @@ from ..difference import difference, not_stable, require, verify_piece, word_pro
 from ..exact import fq
 from ..outcome import Outcome, show
 from ..transcription import Claim, SchemeEntry
+from . import kind
 from .smoothness import bivariate, stable_shifts, verify_charpoly
 
 
@@ -51,6 +52,7 @@ def verify_class(scheme: SchemeEntry, entry: dict) -> tuple[int, int | None, str
     return proved, level, f"the product T_{''.join(map(str, word))} of q_{level} has rho >= 1 (Schur-Cohn)"
 
 
+@kind("special_continuity")
 def compare(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome:
     at = exact.q(str(claim.published["at"]))
     level = int(claim.published["level"])

@@ -20,8 +20,8 @@ from .. import region
 from ..exact import CertificateError
 from ..outcome import Outcome, require
 from ..transcription import Claim, SchemeEntry
-from . import smoothness, structure
-from .criterion import _set_tex, parse_set
+from . import kind, smoothness, structure
+from .criterion import parse_set, set_tex
 from .symbol import Z, base_expr, row_solution
 
 
@@ -65,6 +65,7 @@ def _members(scheme: SchemeEntry, certificate: dict, target: int) -> list[int | 
     return members
 
 
+@kind("row_continuity")
 def compare(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome:
     level = int(claim.options["level"])
     order, target = int(claim.options["perturbation"]), int(claim.options["target"])
@@ -128,7 +129,7 @@ def compare(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome:
         extra["region"] = plane
     if refutations:
         extra["counterexample"] = refutations[0]
-    return Outcome(verdict, str(claim.published["set"]), derived_text, _set_tex(published), None, note, extra)
+    return Outcome(verdict, str(claim.published["set"]), derived_text, set_tex(published), None, note, extra)
 
 
 def region_text(field: dict) -> str:

@@ -34,8 +34,8 @@ from ..expr import Node, ParseError, rational, to_sympy
 from ..local import at_parameter, identical_charpoly
 from ..outcome import Outcome, equals_algebraic, show
 from ..transcription import Claim, SchemeEntry
-from . import verified_once
-from .criterion import parse_set, _set_tex
+from . import kind, verified_once
+from .criterion import parse_set, set_tex
 
 Bivariate = tuple[flint.fmpq_poly, ...]  # chi(x, t) as its coefficients of x^0, x^1, ... in QQ[t]
 
@@ -435,6 +435,7 @@ def inside(holds: list[tuple[End, End]], component: tuple) -> bool:
     return False
 
 
+@kind("continuity")
 def compare(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome:
     facts = verify(scheme, certificate)
     k, name = facts["level"], scheme.parameter
@@ -468,7 +469,7 @@ def compare(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome:
     holder = "; ".join(text for _, text in facts["holder"])
     if holder:
         note += f" Hoelder exponent -log_{scheme.arity} JSR(m/sigma^n) at {name} = {holder}."
-    return Outcome(verdict, str(claim.published["set"]), derived, _set_tex(published), None, note,
+    return Outcome(verdict, str(claim.published["set"]), derived, set_tex(published), None, note,
                    {"truth": truth(facts, parts, name, k == 0 or stability is not None)})
 
 

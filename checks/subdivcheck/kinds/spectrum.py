@@ -11,6 +11,7 @@ from .. import exact
 from ..local import at, verify_charpoly
 from ..outcome import Outcome, decide, published_rational, require
 from ..transcription import Claim, SchemeEntry, TranscriptionError, expression
+from . import kind
 from .factorization import analyse, extract
 from .structure import local_matrices, symbol
 
@@ -96,11 +97,13 @@ def _compare_lists(claim: Claim, scheme: SchemeEntry, spectra: list, where: str)
                   f"{where}the printed eigenvalues are not the spectrum: {notes}")
 
 
+@kind("eigenvalues")
 def compare(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome:
     spectra = verify(scheme, certificate)
     return _compare_lists(claim, scheme, spectra, "")
 
 
+@kind("special_eigenvalues")
 def compare_special(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome:
     """Eigenvalues at a special parameter value: rebuilt over QQ at that value."""
     generic, special = analyse(scheme)
