@@ -34,15 +34,16 @@ _VERIFIED: dict[tuple, Any] = {}
 
 
 def verified_once(verify: Callable[..., Any]) -> Callable[..., Any]:
-    """``verify(scheme, certificate, *args)``, run once per process for each scheme and certificate
-    content (sha256 of its canonical JSON): a claim that builds on another's certificate (necessity,
-    max_continuity, the method claims) gets the facts its source already verified, verified in full
-    the first time either claim is checked. The facts are shared: callers never mutate them."""
+    """``verify(scheme, certificate, *args)``, run once per process for each scheme (its whole
+    definition) and certificate content (sha256 of its canonical JSON, without the ``claim`` field
+    the envelope check has verified): a claim that builds on another's certificate (necessity,
+    max_continuity, the method claims) or shares it (the claims of one table row) gets the facts
+    verified in full the first time. The facts are shared: callers never mutate them."""
     @functools.wraps(verify)
     def once(scheme: Any, certificate: dict, *args: Any) -> Any:
-        digest = hashlib.sha256(json.dumps(certificate, sort_keys=True).encode()).hexdigest()
-        key = (verify.__module__, verify.__qualname__, scheme.key, scheme.parameter, scheme.arity,
-               repr(sorted(scheme.mask.items())), digest, repr(args))
+        body = {k: v for k, v in certificate.items() if k != "claim"}
+        digest = hashlib.sha256(json.dumps(body, sort_keys=True).encode()).hexdigest()
+        key = (verify.__module__, verify.__qualname__, repr(scheme), digest, repr(args))
         if key not in _VERIFIED:
             _VERIFIED[key] = verify(scheme, certificate, *args)
         return _VERIFIED[key]

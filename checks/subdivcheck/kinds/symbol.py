@@ -22,7 +22,7 @@ from ..outcome import Outcome, decide_text, prose, require, show
 from ..scheme import base_expr, verify_symbol_mask  # noqa: F401  (base_expr: kinds/row_smoothness.py)
 from ..values import structured
 from ..transcription import Claim, SchemeEntry, TranscriptionError, expression
-from . import kind
+from . import kind, verified_once
 
 Z = sympy.Symbol("z")
 
@@ -77,18 +77,11 @@ def refinement(s: sympy.Expr, arity: int, tau: sympy.Expr, limit: int = 16) -> t
 
 # ------------------------------------------------------------------ table rows
 
-_ROWS: dict = {}
-
-
+@verified_once
 def analyse_row(scheme: SchemeEntry, certificate: dict) -> dict:
-    """Re-derive the row from the transcription and compare with every certified value (memoized on
-    the scheme and the certificate's full content: a changed certificate is verified afresh)."""
-    import json
-
-    key = (scheme.key, sympy.srepr(base_expr(scheme)), json.dumps(certificate, sort_keys=True))
-    if key not in _ROWS:
-        _ROWS[key] = _analyse_row(scheme, certificate)
-    return _ROWS[key]
+    """Re-derive the row from the transcription and compare with every certified value (once per
+    scheme and certificate content: ``kinds.verified_once``)."""
+    return _analyse_row(scheme, certificate)
 
 
 def row_system(scheme: SchemeEntry, order: int, target: int) -> tuple[sympy.Expr, list[sympy.Symbol], list[sympy.Expr]]:
