@@ -148,11 +148,11 @@ def _named(value: object) -> list[str]:
 
 def check_groups(claims: list[Claim]) -> list[list[Claim]]:
     """The claims in groups checked by one worker each: a claim and the claims its options name (a
-    necessity claim and its criterion and continuity claims), and the claims of one kind about one
-    scheme (the claims of a table row), share one group, so that a certificate they share is
-    verified once (``kinds.verified_once``); the largest groups first."""
+    necessity claim and its criterion and continuity claims), and the claims about one scheme (a
+    table row's, a family's), share one group, so that a certificate or a scheme's analysis they
+    share is verified once (``kinds.verified_once``, ``algebra.analyse``); the largest groups first."""
     parent = {c.id: c.id for c in claims}
-    first: dict[tuple[str, str], str] = {}
+    first: dict[str, str] = {}
 
     def root(i: str) -> str:
         while parent[i] != i:
@@ -160,7 +160,8 @@ def check_groups(claims: list[Claim]) -> list[list[Claim]]:
         return i
 
     for claim in claims:
-        for name in [*_named(claim.options), first.setdefault((claim.kind, claim.scheme), claim.id)]:
+        topic = claim.scheme or claim.kind  # the scheme, or for a claim about formulas its kind
+        for name in [*_named(claim.options), first.setdefault(topic, claim.id)]:
             if name in parent and root(name) != root(claim.id):
                 parent[root(name)] = root(claim.id)
     members: dict[str, list[Claim]] = {}
