@@ -13,6 +13,7 @@ or the same radical, as the system: the "iff" of the theorems).
 """
 from __future__ import annotations
 
+from functools import lru_cache
 from itertools import combinations
 
 import sympy
@@ -81,7 +82,14 @@ GENS = [G[v] for v in VARIABLES]
 
 def _remainder(f: sympy.Expr, divisors: list[sympy.Expr]) -> sympy.Expr:
     """The remainder of multivariate division of ``f`` by ``divisors`` (lex order of ``VARIABLES``)."""
-    return sympy.reduced(sympy.expand(f), divisors, *GENS, order="lex")[1] if divisors else sympy.expand(f)
+    return _divided(sympy.expand(f), tuple(divisors))
+
+
+@lru_cache(maxsize=None)
+def _divided(f: sympy.Expr, divisors: tuple[sympy.Expr, ...]) -> sympy.Expr:
+    """``_remainder``, once per dividend and divisors in a process (the bases of the growing systems
+    ``equations[:n + 1]`` divide the same polynomials again)."""
+    return sympy.reduced(f, list(divisors), *GENS, order="lex")[1] if divisors else f
 
 
 def _monic(f: sympy.Expr) -> sympy.Expr:
@@ -102,8 +110,8 @@ def basis(polys: list[sympy.Expr]) -> list[sympy.Expr]:
     which keeps the ideal) and made monic, and Buchberger's criterion (every S-polynomial divides to
     zero) shows the result a Groebner basis; reduced and monic, it is the unique reduced one. Where
     the criterion fails the lines are not decided here (a Groebner completion would be needed)."""
-    polys = [sympy.expand(p) for p in polys if sympy.expand(p) != 0]
-    key = tuple(sorted(sympy.srepr(p) for p in polys))
+    polys = [e for e in (sympy.expand(p) for p in polys) if e != 0]
+    key = frozenset(polys)  # the ideal's generators (the reduced basis does not depend on their order)
     if key not in _BASES:
         reduced = [_monic(p) for p in polys]
         i = 0
