@@ -9,6 +9,7 @@ as sympy trees (exact for all ``m, l``) and evaluated at the samples ``1 <= m <=
 from __future__ import annotations
 
 from dataclasses import replace
+from functools import lru_cache
 
 import sympy
 
@@ -40,7 +41,9 @@ def _formula(text: object, symbols: set[str], where: str) -> sympy.Expr:
         raise TranscriptionError(f"{where}: {error}") from None
 
 
+@lru_cache(maxsize=None)
 def _at(expr: sympy.Expr, m: int, l: int) -> sympy.Expr:
+    """The formula at ``(m, l)``, its sums evaluated (once per formula and sample in a process)."""
     return sympy.expand(expr.subs({M: m, L: l}).doit())
 
 
