@@ -4,7 +4,10 @@ functions itself (``@kind("name")``); ``registry()`` imports every module of the
 kind is one new function in one module, with no table elsewhere to keep in step."""
 from __future__ import annotations
 
+import functools
+import hashlib
 import importlib
+import json
 import pkgutil
 from typing import Any, Callable
 
@@ -13,12 +16,6 @@ COMPARE: dict[str, Compare] = {}
 #: kinds whose certificate names, per instance, other claims (by these keys, each key the kind of the
 #: claim named) whose certificates the checker reads and passes on as ``referenced``
 REFERENCES: dict[str, tuple[str, ...]] = {}
-
-#: the smoothness family's kinds, registered here until their modules carry ``@kind`` (module, function)
-_PENDING = {"eigenvalues": ("spectrum", "compare"), "special_eigenvalues": ("spectrum", "compare_special"),
-            "criterion": ("criterion", "compare"), "special_criterion": ("criterion", "compare_special"),
-            "continuity": ("smoothness", "compare"), "special_continuity": ("point_smoothness", "compare"),
-            "row_continuity": ("row_smoothness", "compare")}
 
 
 def kind(name: str, references: tuple[str, ...] = ()) -> Callable[[Compare], Compare]:
@@ -33,11 +30,28 @@ def kind(name: str, references: tuple[str, ...] = ()) -> Callable[[Compare], Com
     return register
 
 
+_VERIFIED: dict[tuple, Any] = {}
+
+
+def verified_once(verify: Callable[..., Any]) -> Callable[..., Any]:
+    """``verify(scheme, certificate, *args)``, run once per process for each scheme (its whole
+    definition) and certificate content (sha256 of its canonical JSON, without the ``claim`` field
+    the envelope check has verified): a claim that builds on another's certificate (necessity,
+    max_continuity, the method claims) or shares it (the claims of one table row) gets the facts
+    verified in full the first time. The facts are shared: callers never mutate them."""
+    @functools.wraps(verify)
+    def once(scheme: Any, certificate: dict, *args: Any) -> Any:
+        body = {k: v for k, v in certificate.items() if k != "claim"}
+        digest = hashlib.sha256(json.dumps(body, sort_keys=True).encode()).hexdigest()
+        key = (verify.__module__, verify.__qualname__, repr(scheme), digest, repr(args))
+        if key not in _VERIFIED:
+            _VERIFIED[key] = verify(scheme, certificate, *args)
+        return _VERIFIED[key]
+    return once
+
+
 def registry() -> dict[str, Compare]:
     """Every registered kind (importing each module of the package registers its kinds)."""
     for module in pkgutil.iter_modules(__path__):
         importlib.import_module(f"{__name__}.{module.name}")
-    for name, (module, function) in _PENDING.items():
-        if name not in COMPARE:
-            COMPARE[name] = getattr(importlib.import_module(f"{__name__}.{module}"), function)
     return COMPARE

@@ -11,6 +11,7 @@ from .. import exact
 from ..local import at, verify_charpoly
 from ..outcome import Outcome, decide, published_rational, require
 from ..transcription import Claim, SchemeEntry, TranscriptionError, expression
+from . import kind
 from .factorization import analyse, extract
 from .structure import local_matrices, symbol
 
@@ -18,10 +19,18 @@ X = sympy.Symbol("x")
 
 
 def roots_of(factor: sympy.Poly, multiplicity: int) -> list[sympy.Expr]:
-    """Closed forms of the roots of a factor of degree <= 2 (in ``x``), repeated; else a label."""
+    """Closed forms of the roots of a factor of degree <= 2 (in ``x``), repeated; else a label. The
+    factors are irreducible (``verify_factors``), so a quadratic ``c2 x^2 + c1 x + c0`` has the two roots
+    ``(-c1 +- sqrt(c1^2 - 4 c2 c0)) / (2 c2)``, substituted back below (nothing is solved)."""
     f = sympy.Poly(factor.as_expr(), X)
     if f.degree() <= 2:
-        roots = sympy.roots(f, X, multiple=True)
+        c = f.all_coeffs()
+        if len(c) == 3:
+            root = sympy.sqrt(c[1]**2 - 4 * c[0] * c[2])
+            roots = [(-c[1] - root) / (2 * c[0]), (-c[1] + root) / (2 * c[0])]
+        else:
+            roots = [-c[1] / c[0]] if len(c) == 2 else []
+        require(all(sympy.expand(f.as_expr().subs(X, r)) == 0 for r in roots), "a closed-form root is no root")
         return sorted((sympy.simplify(r) for r in roots), key=sympy.default_sort_key) * multiplicity
     return [sympy.Function("RootOf")(factor.as_expr())] * (multiplicity * f.degree())
 
@@ -88,11 +97,13 @@ def _compare_lists(claim: Claim, scheme: SchemeEntry, spectra: list, where: str)
                   f"{where}the printed eigenvalues are not the spectrum: {notes}")
 
 
+@kind("eigenvalues")
 def compare(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome:
     spectra = verify(scheme, certificate)
     return _compare_lists(claim, scheme, spectra, "")
 
 
+@kind("special_eigenvalues")
 def compare_special(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome:
     """Eigenvalues at a special parameter value: rebuilt over QQ at that value."""
     generic, special = analyse(scheme)
