@@ -78,6 +78,10 @@ def load(path: Path) -> dict[str, Any]:
         for key in ("derived", "published_value", "factor"):
             need(structured(c.get(key)), f"claims[{i}].{key}",
                  "not text, null or a structured value (checks/FORMAT.md, \"Structured values\")")
+        written = c.get("printed_constant")
+        need(written is None or (isinstance(written, list) and len(written) == 2 and all(
+            isinstance(x, int) and not isinstance(x, bool) and x > 0 for x in written)),
+             f"claims[{i}].printed_constant", "not a pair of positive integers [n, d]")
         need(c["paper"] in papers, f"claims[{i}].paper", f"unknown paper {c['paper']!r}")
         need(c["verdict"] in VERDICTS, f"claims[{i}].verdict",
              f"{c['verdict']!r} is not one of {', '.join(VERDICTS)}")

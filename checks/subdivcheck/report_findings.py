@@ -199,9 +199,26 @@ def correction(claim: dict[str, Any], cert: dict | None) -> str:
     if sets is not None:
         return E.sets_text(sets)
     factor = claim.get("factor")
-    times = rf"${structured_tex(factor)}$ times the printed value: " if factor is not None \
-        and not isinstance(factor, (str, list)) else ""
-    return times + shown(claim, "derived", cert)
+    if factor is None or isinstance(factor, (str, list)):
+        return shown(claim, "derived", cert)
+    short = short_fix(factor, claim.get("printed_constant"))
+    return short or rf"${structured_tex(factor)}$ times the printed value: " + shown(claim, "derived", cert)
+
+
+def short_fix(factor: int | dict, written: list[int] | None) -> str | None:
+    """The fix of a printed constant ``n/d`` (as written, ``printed_constant``) when the exact
+    value is ``c = factor`` times the printed one: the denominator ``d -> d/c`` where that is an
+    integer, else the numerator ``n -> c n``, else the constant ``n/d -> c n/d``."""
+    if not written:
+        return None
+    c = Fraction(factor if isinstance(factor, int) else factor["rational"])
+    n, d = written
+    why = rf" (the exact value is ${structured_tex(factor)}$ times the printed one)"
+    if (d / c).denominator == 1:
+        return rf"denominator ${d} \to {d / c}$" + why
+    if (n * c).denominator == 1:
+        return rf"factor ${n} \to {n * c}$" + why
+    return rf"constant $\frac{{{n}}}{{{d}}} \to {structured_tex({'rational': str(c * n / d)})}$" + why
 
 
 def correction_groups(data: dict[str, Any]) -> list[list[dict[str, Any]]]:

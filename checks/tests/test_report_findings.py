@@ -161,3 +161,13 @@ def test_a_constant_multiple_of_the_printed_value_is_said_in_the_correction() ->
               derived={"expr": "z/128", "tex": r"\frac{z}{128}"}, factor=2)
     assert K.correction(c, None) == r"$2$ times the printed value: $\frac{z}{128}$"
     assert "times" not in K.correction({**c, "factor": None}, None)
+
+
+def test_a_printed_constant_gets_the_short_fix() -> None:
+    """``2 z/128`` printed, exact twice that: the denominator 128 becomes 128/2; a factor 3 that
+    does not divide 128 changes the numerator 2 to 6 instead; 3/7 fits neither (a constant)."""
+    c = claim("p:table3.row2", "erratum", kind="table_row", published="z/64",
+              derived={"expr": "z/32", "tex": r"\frac{z}{32}"}, factor=2, printed_constant=[2, 128])
+    assert K.correction(c, None).startswith(r"denominator $128 \to 64$ (the exact value is $2$ times")
+    assert K.correction({**c, "factor": 3}, None).startswith(r"factor $2 \to 6$")
+    assert K.correction({**c, "factor": {"rational": "3/7"}}, None).startswith(r"constant $\frac{2}{128} \to \frac{3}{448}$")

@@ -3,6 +3,7 @@ Definition 2 agrees with textbook facts, and the prover never reads a published 
 from __future__ import annotations
 
 import filecmp
+import re
 import os
 import shutil
 import subprocess
@@ -229,3 +230,23 @@ def test_a_generating_function_off_by_a_constant_names_the_factor(sq):
     v = sq.verdicts()
     assert v["sun_qi2023:table3.row2"]["verdict"] == "erratum" and v["sun_qi2023:table3.row2"]["factor"] == 2
     assert "factor" not in v["sun_qi2023:table2.row1"]  # confirmed: no factor
+
+
+def test_the_printed_denominator_and_its_fix_come_from_the_transcription(sq):
+    """Rows 2 and 3 of Table 3 print the denominator 128. The expectation is read from the
+    transcription itself: the printed LaTeX ends in ``}{128}``, and the exact S has S(1) = 2
+    (the statement) where the printed one has S(1) = p, so the true denominator is 128 p / 2."""
+    import tomllib
+    from subdivcheck.expr import parse, to_sympy
+    from subdivcheck.report_findings import correction
+    claims = {c["id"]: c for c in tomllib.loads((ROOT / "checks" / "papers" / "sun_qi2023.toml").read_text())["claims"]}
+    ids = ["sun_qi2023:table3.row2", "sun_qi2023:table3.row3"]
+    assert sq.check(*ids) == 0
+    v = sq.verdicts()
+    for cid in ids:
+        printed = int(re.search(r"\}\{(\d+)\}, \\alpha", claims[cid]["printed"]).group(1))
+        names = {"z", "alpha1", "alpha2", "alpha3"}
+        at_one = to_sympy(parse(claims[cid]["published"]["S"], names)).subs(sympy.Symbol("z"), 1)
+        true = sympy.Integer(printed) * sympy.expand(at_one) / 2
+        assert v[cid]["printed_constant"][1] == printed
+        assert correction(v[cid], None).startswith(rf"denominator ${printed} \to {true}$")

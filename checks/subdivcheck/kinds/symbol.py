@@ -15,7 +15,7 @@ import sympy
 
 from .. import exact
 from ..algebra import check_solution, refinement_degree, same, sigma_multiplicity, sparse
-from ..expr import ParseError, parse, to_sympy
+from ..expr import Node, ParseError, parse, to_sympy
 from ..outcome import Outcome, decide_text, prose, require, show
 from ..scheme import base_expr, verify_symbol_mask  # noqa: F401  (base_expr: kinds/row_smoothness.py)
 from ..values import structured
@@ -195,16 +195,33 @@ def _family_text(scheme: SchemeEntry, cofactor: sympy.Expr) -> str:
     return f"{show(f['factor'])}*z^({show(f['shift'])}*{f['index']})*({show(f['base'])})^{f['index']}*({show(cofactor)})"
 
 
-def _published_symbol(claim: Claim, scheme: SchemeEntry, row: dict) -> sympy.Expr:
+def written_constant(node: Node) -> list[int]:
+    """``[n, d]``: the integers a product multiplies and divides by at its top level, as written
+    (not reduced): ``2*z^(-3)*(1+z)^6*(...)/128`` gives ``[2, 128]``."""
+    ends = [1, 1]
+
+    def walk(n: Node, below: bool) -> None:
+        if n.op in ("mul", "div"):
+            walk(n.args[0], below)
+            walk(n.args[1], below != (n.op == "div"))
+        elif n.op == "num" and n.value.denominator == 1:
+            ends[below] *= n.value.numerator
+    walk(node, False)
+    return ends
+
+
+def _published_symbol(claim: Claim, scheme: SchemeEntry, row: dict) -> tuple[sympy.Expr, list[int]]:
+    """The printed S (solved parameters substituted) and its written constant."""
     symbols = {"z", *scheme.parameters, *(f"alpha{k}" for k in range(1, row["order"] + 1))}
     text = claim.published.get("S")
     if not isinstance(text, str):
         raise TranscriptionError(f"{claim.id}: published.S must be an expression")
     try:
-        value = to_sympy(parse(text, symbols, free_exponents=bool(scheme.family)))
+        node = parse(text, symbols, free_exponents=bool(scheme.family))
+        value = to_sympy(node)
     except (ParseError, ZeroDivisionError) as error:
         raise TranscriptionError(f"{claim.id}: published.S: {error}") from None
-    return value.subs(row["alphas"])  # solved parameters used as abbreviations in the printed cell
+    return value.subs(row["alphas"]), written_constant(node)  # solved parameters: abbreviations in the cell
 
 
 @kind("table_row")
@@ -266,7 +283,7 @@ def compare_row(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome
                 + extra + ". Convergence is not decided here.")
         return decide_text(claim, int(published["degree"]) == derived, published["degree"], derived, note, note)
     # the generating function itself
-    value = _published_symbol(claim, scheme, row)
+    value, constant = _published_symbol(claim, scheme, row)
     if scheme.family:
         f = scheme.family
         j = sympy.Symbol(f["index"])
@@ -295,8 +312,8 @@ def compare_row(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome
     outcome = decide_text(claim, equal, sympy.factor(value), sympy.factor(s), f"Exactly a(z) b(z) with the solved parameters; {info}.",
                           differs)
     factor = None if equal else sympy.cancel(sympy.together(s / value))  # exact = factor * printed, if a number
-    return replace(outcome, extra={**outcome.extra, "factor": structured(factor)}) if factor is not None and factor.is_Rational \
-        else outcome
+    return replace(outcome, extra={**outcome.extra, "factor": structured(factor), "printed_constant": constant}) \
+        if factor is not None and factor.is_Rational else outcome
 
 
 # ------------------------------------------------------------------ base symbols
