@@ -121,7 +121,7 @@ def region_figure(entry: dict, certificate: dict) -> str:
     best = cert.get("smoothest")
     if best is not None:
         x, y = (float(Fraction(v)) for v in best["point"])
-        lines.append(rf"\draw[thick] {pt(x, y)} circle (2pt) node[above right] {{\scriptsize smoothest}};")
+        lines.append(rf"\draw[thick] {pt(x, y)} circle (2pt);")  # named in the legend, covering no cell
     p, q = cert["parameters"]
     lines.append(rf"\draw {pt(x0, y0)} rectangle {pt(x1, y1)};")
     for x in [x0, x1] + ([0.0] if x0 < 0 < x1 else []):  # ticks at the box's ends and at 0
@@ -135,6 +135,9 @@ def region_figure(entry: dict, certificate: dict) -> str:
         left = n * WIDTH / len(keys)
         lines.append(rf"\filldraw[fill={fill}, draw=black!50] ({left:.2f},-1.25) rectangle ++(0.3,0.25) "
                      rf"node[right, black, font=\footnotesize, yshift=-3.5pt] {{{text}}};")
+    if best is not None:  # the circle's key, a second legend row
+        lines.append(r"\draw[thick] (0.15,-1.62) circle (2pt) node[right=3pt, font=\footnotesize] "
+                     r"{the smoothest member found};")
     lines.append(r"\end{tikzpicture}")
     return "\n".join(lines) + "\n"
 
