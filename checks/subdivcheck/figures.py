@@ -691,14 +691,21 @@ def family_rows(ids: list[str], certs: dict[str, dict[str, Any]],
     return rows
 
 
-def overview_axis(rows: dict[int, list[Lane]], name: str, specials: list[Fraction],
-                  title: str, lane_cm: float = 0.42, lane_labels: bool = True) -> tuple[str, float]:
-    """One axis: x the parameter, one band per level (C^0 at the top), a lane per range
-    (``lane_cm`` high, labelled at the right unless ``lane_labels`` is false)."""
+def lane_ends(lanes: list[Lane]) -> list[float]:
+    """The finite ends of the printed ranges of ``lanes``, else of the certified sets."""
     def ends(style: str) -> list[float]:
-        return [e for lanes in rows.values() for ln in lanes if ln.style == style
+        return [e for ln in lanes if ln.style == style
                 for span in ln.spans for e in span if e is not None and math.isfinite(e)]
-    marks = (ends("published") or ends("proved, lvl1")) + [float(v) for v in specials]
+    return ends("published") or ends("proved, lvl1")
+
+
+def overview_axis(rows: dict[int, list[Lane]], name: str, specials: list[Fraction],
+                  title: str, lane_cm: float = 0.42, lane_labels: bool = True,
+                  options: str = "") -> tuple[str, float]:
+    """One axis: x the parameter, one band per level (C^0 at the top), a lane per range
+    (``lane_cm`` high, labelled at the right unless ``lane_labels`` is false); ``options`` go
+    to the axis (its name, its place)."""
+    marks = lane_ends([ln for lanes in rows.values() for ln in lanes]) + [float(v) for v in specials]
     xmin, xmax = plot_range(marks or [-1.0, 1.0], 0.12)
     body, y, ticks, labels = [], 0.0, [], []
     for k in sorted(rows):
@@ -726,7 +733,7 @@ def overview_axis(rows: dict[int, list[Lane]], name: str, specials: list[Fractio
             body.append(rf"\node[special label, anchor=south] at (axis cs:{num(float(v))},-0.6) "
                         rf"{{${C.param_tex(name)} = {slash(v)}$}};")
     height = lane_cm * y + 1.2
-    head = (rf"\begin{{axis}}[overviewaxis, height={height:.2f}cm, xmin={num(xmin)}, "
+    head = (rf"\begin{{axis}}[overviewaxis, {options}height={height:.2f}cm, xmin={num(xmin)}, "
             rf"xmax={num(xmax)}, ymin=-0.6, ymax={num(y)}, y dir=reverse, "
             rf"ytick={{{','.join(num(t) for t in ticks)}}}, yticklabels={{{','.join(labels)}}}, "
             rf"xlabel={{${C.param_tex(name)}$}}, title={{{title}}}]")
@@ -740,19 +747,47 @@ OVERVIEW_LEGEND = (r"\textcolor{black}{$\vdash\!\dashv$} printed range \quad "
                    r"\textcolor{black!50}{- $\cdot$ -} special value")
 
 
+NARROW = 0.06  # a level whose printed range is narrower than this share of the axis is enlarged
+
+
+def narrow_levels(rows: dict[int, list[Lane]], specials: list[Fraction]) -> list[int]:
+    """The levels whose printed range (else certified set) spans less than ``NARROW`` of the
+    shared axis: too narrow to read there."""
+    marks = lane_ends([ln for lanes in rows.values() for ln in lanes]) + [float(v) for v in specials]
+    xmin, xmax = plot_range(marks or [-1.0, 1.0], 0.12)
+    return [k for k in sorted(rows) if (e := lane_ends(rows[k]))
+            and max(e) - min(e) < NARROW * (xmax - xmin)]
+
+
 def overview_figure(paper: str, scheme: str, rows: dict[int, list[Lane]], name: str,
                     specials: list[Fraction], certificates: list[str | None]) -> Figure:
+    """The family's overview on one axis and, under it, the narrow levels enlarged (their
+    own axis around their ends)."""
     words = T.scheme_words(scheme)  # "the six-point scheme"
-    axis, _ = overview_axis(rows, name, specials, T.text(words[0].upper() + words[1:]))
+    axis, _ = overview_axis(rows, name, specials, T.text(words[0].upper() + words[1:]),
+                            options="name=shared, ")
+    narrow = narrow_levels(rows, specials)
+    parts = [r"\begin{tikzpicture}", axis]
+    enlarged = ""
+    if narrow:
+        ends = lane_ends([ln for k in narrow for ln in rows[k]])
+        lo, hi = plot_range(ends, 0.12)
+        levels = ", ".join(f"$C^{{{k}}}$" for k in narrow)
+        zoom, _ = overview_axis({k: rows[k] for k in narrow}, name, [v for v in specials if lo < v < hi],
+                                f"{levels} enlarged", options="at={(shared.below south)}, "
+                                "anchor=above north, yshift=-1.4cm, ")
+        parts.append(zoom)
+        enlarged = (rf" Below, {levels} enlarged to ${C.param_tex(name)} \in [{num(lo)}, {num(hi)}]$, "
+                    rf"too narrow to read on the shared axis.")
+    parts += [rf"\node[legend below] at (current axis.below south) {{{OVERVIEW_LEGEND}}};",
+              r"\end{tikzpicture}"]
+    picture = "\n".join(parts)
     certificates = [p for p in certificates if p and ("criterion" in p or p.count(".") <= 2)]
-    picture = "\n".join([r"\begin{tikzpicture}", axis,
-                          rf"\node[legend below] at (current axis.below south) "
-                          rf"{{{OVERVIEW_LEGEND}}};", r"\end{tikzpicture}"])
     caption = (rf"Overview of {T.text(words)}: for each level $k$ (one band), the range each "
                rf"continuity statement prints (labelled with its place), the exact set where "
                rf"Huang's criterion holds, where $C^k$ is certified (JSR below 1) and where "
                rf"it is certified not to hold ($\rho(T_w) > 1$), on one axis of "
-               rf"${C.param_tex(name)}$. Certificates: {cert_names(certificates)}.")
+               rf"${C.param_tex(name)}$.{enlarged} Certificates: {cert_names(certificates)}.")
     placed = sorted(ln.claim for lanes in rows.values() for ln in lanes if ln.claim)
     return Figure(f"fig:overview:{paper}:{scheme}", placed, picture, caption,
                   f"Overview of {T.text(words)}", {})

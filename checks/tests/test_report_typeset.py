@@ -286,3 +286,16 @@ def test_a_derivative_of_the_symbol_is_labelled_with_its_order() -> None:
     claim = {"id": "p:s3", "kind": "proof", "published": "A3", "derived": {"expr": "A3", "tex": "A_{3}"}}
     cert = {"case": "moments", "degree": "3"}
     assert V.shown(claim, "derived", cert) == r"$S^{(3)}(1) = A_{3}$"
+
+
+def test_a_level_too_narrow_for_the_shared_axis_is_enlarged_below() -> None:
+    """C^0 printed on [-1, 1], C^3 on [0.01, 0.011]: a thousandth of the axis, drawn again on its
+    own axis around [0.01, 0.011]; C^0 (the whole axis) is not."""
+    wide = [F.Lane("published", "Theorem 1", [(-1.0, 1.0)], "p:thm1.1")]
+    thin = [F.Lane("published", "Theorem 1, item 4", [(0.01, 0.011)], "p:thm1.4")]
+    rows = {0: wide, 3: thin}
+    assert F.narrow_levels(rows, []) == [3]
+    fig = F.overview_figure("p", "four_point", rows, "theta", [], [])
+    assert fig.picture.count(r"\begin{axis}") == 2 and "$C^{3}$ enlarged" in fig.picture
+    assert r"$C^{3}$ enlarged to $\theta \in [" in fig.caption
+    assert F.narrow_levels({0: wide}, []) == []
