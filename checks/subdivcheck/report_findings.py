@@ -129,7 +129,7 @@ def claim_lines(claims: list[dict[str, Any]], certs: dict[str, dict]) -> list[st
                 "severity" in m for m in claims) else c["kind"] in RESULT_KINDS):
             lines.append(rf"\verdict{{erratum}} {link(c, T.text(location_head(c)))}: "
                          rf"printed {printed_tex(c, certs.get(c['id']))}, "
-                         rf"exact {shown(c, 'derived', certs.get(c['id']))}.")
+                         + (short_fix(c) or rf"exact {shown(c, 'derived', certs.get(c['id']))}") + ".")
     return lines
 
 
@@ -201,15 +201,15 @@ def correction(claim: dict[str, Any], cert: dict | None) -> str:
     factor = claim.get("factor")
     if factor is None or isinstance(factor, (str, list)):
         return shown(claim, "derived", cert)
-    short = short_fix(factor, claim.get("printed_constant"))
-    return short or rf"${structured_tex(factor)}$ times the printed value: " + shown(claim, "derived", cert)
+    return short_fix(claim) or rf"${structured_tex(factor)}$ times the printed value: " + shown(claim, "derived", cert)
 
 
-def short_fix(factor: int | dict, written: list[int] | None) -> str | None:
+def short_fix(claim: dict[str, Any]) -> str | None:
     """The fix of a printed constant ``n/d`` (as written, ``printed_constant``) when the exact
     value is ``c = factor`` times the printed one: the denominator ``d -> d/c`` where that is an
     integer, else the numerator ``n -> c n``, else the constant ``n/d -> c n/d``."""
-    if not written:
+    factor, written = claim.get("factor"), claim.get("printed_constant")
+    if not written or factor is None or isinstance(factor, (str, list)):
         return None
     c = Fraction(factor if isinstance(factor, int) else factor["rational"])
     n, d = written

@@ -145,7 +145,7 @@ FORMULA_OPERATOR = re.compile(r"[-+*/^=<>|]")
 def _prose_formula(s: str) -> tuple[int, int, str] | None:
     """The first formula of the prose that the grammar's parser reads (the longest from the
     leftmost start: ``(1-z)^4 | S - 2``, ``N-k-1``, ``A0 - 2 = 0``): (start, end, math), or None.
-    A piece glued to a word, a script or a decimal point is not one."""
+    A piece glued to a word, a script or a decimal point is not one, nor a date (2023-01-09)."""
     tokens: list[tuple[int, int] | None] = []
     pos = 0
     while pos < len(s):
@@ -163,8 +163,9 @@ def _prose_formula(s: str) -> tuple[int, int, str] | None:
         before = s[max(0, first[0] - 2):first[0]] if first else ""
         if first is None or not re.search(r"(?:^|\s)[(\[{]?$", before) \
                 or re.match(r"[+*/^=<>|]", s[first[0]]) \
-                or (s[first[0]] == "-" and re.search(r"(?:^|[^A-Za-z])[A-Za-z0-9)]\s*$", s[:first[0]])):
-            continue  # glued to a word, a script, a decimal point, an operand, or an argument
+                or (s[first[0]] == "-" and re.search(r"(?:^|[^A-Za-z])[A-Za-z0-9)]\s*$", s[:first[0]])) \
+                or re.match(r"\d{4}-\d\d-\d\d\b", s[first[0]:]):
+            continue  # glued to a word, a script, a decimal point, an operand, an argument; a date
         run = next((j for j in range(i, len(tokens)) if tokens[j] is None), len(tokens))
         for j in range(run, i, -1):
             start, end = first[0], tokens[j - 1][1]

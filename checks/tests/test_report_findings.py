@@ -171,3 +171,11 @@ def test_a_printed_constant_gets_the_short_fix() -> None:
     assert K.correction(c, None).startswith(r"denominator $128 \to 64$ (the exact value is $2$ times")
     assert K.correction({**c, "factor": 3}, None).startswith(r"factor $2 \to 6$")
     assert K.correction({**c, "factor": {"rational": "3/7"}}, None).startswith(r"constant $\frac{2}{128} \to \frac{3}{448}$")
+
+
+def test_a_key_finding_on_a_printed_constant_gives_the_short_fix() -> None:
+    c = claim("p:table3.row2", "erratum", kind="table_row", severity="result", published="z/64",
+              printed=r"S = \frac{2z}{128}", derived={"expr": "z/32", "tex": r"\frac{z}{32}"},
+              factor=2, printed_constant=[2, 128])
+    [line] = K.claim_lines([c], {})
+    assert r", denominator $128 \to 64$ (the exact value is $2$ times the printed one)." in line

@@ -299,3 +299,9 @@ def test_a_level_too_narrow_for_the_shared_axis_is_enlarged_below() -> None:
     assert fig.picture.count(r"\begin{axis}") == 2 and "$C^{3}$ enlarged" in fig.picture
     assert r"$C^{3}$ enlarged to $\theta \in [" in fig.caption
     assert F.narrow_levels({0: wide}, []) == []
+
+
+def test_a_date_in_prose_is_not_a_formula() -> None:
+    """A venue's dates stay text (not 2023 - 1 - 9 in math); a difference of numbers is math."""
+    assert T.text("received 2023-01-09, published 2023-02-13") == "received 2023-01-09, published 2023-02-13"
+    assert r"\(" in T.text("the degree N-k-1 here")
