@@ -136,7 +136,18 @@ def system(items: Items, cert: dict | None) -> str | None:
     return r",\quad ".join(flat(x) for x in items)
 
 
+def rules(items: Items, cert: dict | None) -> str | None:
+    """``[r_0, ..., r_(a-1)]`` (the residues mod a of the rules' left-hand sides) as the
+    left-hand sides ``P_(ai + r)``."""
+    if not all(isinstance(x, str) and x.isdigit() for x in items):
+        return None
+    a = len(items)
+    return r"\text{left-hand sides }" + r",\ ".join(
+        rf"P_{{{a}i{'' if x == '0' else '+' + x}}}" for x in items)
+
+
 LABELS: dict[str, Callable[[Items, dict | None], str | None]] = {
+    "rules": rules,
     "construction": scaled_sequence,
     "criterion_endpoint": endpoint,
     "proof": system,

@@ -305,3 +305,10 @@ def test_a_date_in_prose_is_not_a_formula() -> None:
     """A venue's dates stay text (not 2023 - 1 - 9 in math); a difference of numbers is math."""
     assert T.text("received 2023-01-09, published 2023-02-13") == "received 2023-01-09, published 2023-02-13"
     assert r"\(" in T.text("the degree N-k-1 here")
+
+
+def test_the_residues_of_refinement_rules_are_set_as_their_left_hand_sides() -> None:
+    """Huang's Section 2.3 prints P_{3i}, P_{3i+1}, P_{3i+1}: residues [0, 1, 1], not a code."""
+    claim = {"kind": "rules", "published_value": [0, 1, 1], "derived": [0, 1, 2]}
+    assert V.shown(claim, "published", None) == r"$\text{left-hand sides }P_{3i},\allowbreak \ P_{3i+1},\allowbreak \ P_{3i+1}$"
+    assert "P_{3i+2}" in V.shown(claim, "derived", None)
