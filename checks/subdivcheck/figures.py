@@ -840,7 +840,7 @@ def summary_figure(paper: str, families: list[tuple[str, dict[int, list[Lane]], 
         rf"\begin{{axis}}[overviewaxis, width=0.39\textwidth, height={0.55 * y + 1.4:.2f}cm, "
         rf"xmin=0, xmax=1, ymin=0.4, ymax={y + 0.6}, y dir=reverse, ytick={{{ticks}}}, "
         rf"yticklabels={{{labels}}}, ylabel={{}}, yticklabel style={{font=\small}}, "
-        rf"xtick={{0,0.5,1}}, xticklabels={{lower end,middle,upper end}}, "
+        rf"xtick={{0,0.5,1}}, xtick pos=left, xticklabels={{lower end,middle,upper end}}, "
         rf"xlabel={{the printed range of the statement}}]",
         *body, r"\end{axis}",
         rf"\node[legend below, font=\small] at (current bounding box.south) {{{SUMMARY_LEGEND}}};",
@@ -849,7 +849,8 @@ def summary_figure(paper: str, families: list[tuple[str, dict[int, list[Lane]], 
                "parameter in a printed range''), its printed range scaled to one bar: green "
                "where $C^k$ is certified (JSR below 1), red where it is certified to fail "
                r"($\rho(T_w) \ge 1$), so the statement is false there, and grey where neither "
-               "is certified (thin slivers at the ends of the certified pieces). Each family's "
+               "is certified (slivers at the ends of the certified pieces, often too thin to see: "
+               "they make a wholly green statement \\verdict{open}). Each family's "
                "overview figure shows the same on the parameter's own axis, with the set where "
                "Huang's criterion holds.")
     return Figure(f"fig:summary:{paper}:all", [], picture, caption,
