@@ -286,3 +286,29 @@ def test_a_derivative_of_the_symbol_is_labelled_with_its_order() -> None:
     claim = {"id": "p:s3", "kind": "proof", "published": "A3", "derived": {"expr": "A3", "tex": "A_{3}"}}
     cert = {"case": "moments", "degree": "3"}
     assert V.shown(claim, "derived", cert) == r"$S^{(3)}(1) = A_{3}$"
+
+
+def test_a_level_too_narrow_for_the_shared_axis_is_enlarged_below() -> None:
+    """C^0 printed on [-1, 1], C^3 on [0.01, 0.011]: a thousandth of the axis, drawn again on its
+    own axis around [0.01, 0.011]; C^0 (the whole axis) is not."""
+    wide = [F.Lane("published", "Theorem 1", [(-1.0, 1.0)], "p:thm1.1")]
+    thin = [F.Lane("published", "Theorem 1, item 4", [(0.01, 0.011)], "p:thm1.4")]
+    rows = {0: wide, 3: thin}
+    assert F.narrow_levels(rows, []) == [3]
+    fig = F.overview_figure("p", "four_point", rows, "theta", [], [])
+    assert fig.picture.count(r"\begin{axis}") == 2 and "$C^{3}$ enlarged" in fig.picture
+    assert r"$C^{3}$ enlarged to $\theta \in [" in fig.caption
+    assert F.narrow_levels({0: wide}, []) == []
+
+
+def test_a_date_in_prose_is_not_a_formula() -> None:
+    """A venue's dates stay text (not 2023 - 1 - 9 in math); a difference of numbers is math."""
+    assert T.text("received 2023-01-09, published 2023-02-13") == "received 2023-01-09, published 2023-02-13"
+    assert r"\(" in T.text("the degree N-k-1 here")
+
+
+def test_the_residues_of_refinement_rules_are_set_as_their_left_hand_sides() -> None:
+    """Huang's Section 2.3 prints P_{3i}, P_{3i+1}, P_{3i+1}: residues [0, 1, 1], not a code."""
+    claim = {"kind": "rules", "published_value": [0, 1, 1], "derived": [0, 1, 2]}
+    assert V.shown(claim, "published", None) == r"$\text{left-hand sides }P_{3i},\allowbreak \ P_{3i+1},\allowbreak \ P_{3i+1}$"
+    assert "P_{3i+2}" in V.shown(claim, "derived", None)
