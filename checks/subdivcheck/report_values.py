@@ -239,6 +239,10 @@ def shown(claim: dict[str, Any], which: str, cert: dict | None) -> str:
         typeset = row_slices_tex(cert)
         if typeset:
             return typeset
+    if which == "published" and claim.get("published_text"):  # as transcribed, not re-normalised
+        typeset = T.grammar_tex(claim["published_text"], False)
+        if typeset is not None:
+            return T.math(typeset)
     value = claim.get("published_value") if which == "published" else plain
     if value is not None and not isinstance(value, str):  # a structured value (values.py)
         var = str((cert or {}).get("parameter") or "x")

@@ -112,18 +112,19 @@ def compare(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome:
             refutations += [f"{name}: {r}" for r in smoothness.refutations_in(facts, parameter.name, lo, hi)]
     derived_text = "; ".join(derived)
     plane = verify_region(scheme, s, free, certificate["region"]) if "region" in certificate else None
-    beyond = (region_text(plane) if plane is not None
-              else "The region in several parameters is not described beyond these slices.")
+    beyond = (f" {region_text(plane)}" if plane is not None
+              else " The region in several parameters is not described beyond these slices." if len(free) > 1
+              else "")
     if refutations:
         verdict = "refuted"
         note = (f"Lemma 3 is stated for convergent schemes, so the row's reproduction presupposes C^{level} for "
                 f"the 'arbitrary' free parameters (an implied claim, not printed); it fails for some values: "
                 f"{refutations[0]}. By slice: "
-                f"{derived_text}. {beyond}")
+                f"{derived_text}.{beyond}")
     else:
         verdict = "open"
         note = (f"Nothing refuted on the slices, and an unbounded set cannot be covered by finitely many "
-                f"pieces: {derived_text}." + (f" {beyond}" if plane is not None else ""))
+                f"pieces: {derived_text}." + (beyond if plane is not None else ""))
     extra = {"slice_truths": truths} | ({"truth": truths[0]["levels"][0]} if len(truths) == 1 else {})
     if plane is not None:
         extra["region"] = plane

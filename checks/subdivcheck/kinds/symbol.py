@@ -292,6 +292,7 @@ def compare_row(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome
     differs = f"The printed generating function differs from the exact S ({info}); the printed one has S(1) = {show(pub_one)}."
     outcome = decide_text(claim, equal, sympy.factor(value), sympy.factor(s), f"Exactly a(z) b(z) with the solved parameters; {info}.",
                           differs)
+    outcome = replace(outcome, extra={**outcome.extra, "published_text": claim.published["S"]})
     factor = None if equal else sympy.cancel(sympy.together(s / value))  # exact = factor * printed, if a number
     return replace(outcome, extra={**outcome.extra, "factor": structured(factor), "printed_constant": constant}) \
         if factor is not None and factor.is_Rational else outcome
