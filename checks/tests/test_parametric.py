@@ -8,6 +8,8 @@ and C^0 for theta < 1/2 up to 1/2 (Dyn, Gregory and Levin 1987: the JSR of the C
 """
 from __future__ import annotations
 
+from fractions import Fraction
+
 import pytest
 
 C = "huang2006:"
@@ -125,3 +127,72 @@ def test_the_report_says_how_each_end_was_closed():
     assert text.count("by a parametric polytope") == 2 and "$T_{01}$" in text and "$T_{0}$" in text
     text = ends_tex(json.loads((root / "proofs" / "huang2006" / "thm3.1.json").read_text()))
     assert "by a parametric polytope" in text and "undecided" in text
+
+
+# Perturbation segments (ball arithmetic; transition matrices of order 8): the six-point scheme's C^1
+# set. Pinned fact (the paper, Theorem 4 item 2, as transcribed): C^1 for
+# (-6 + 3 sqrt 2)/32 < theta < (-1 + sqrt 19)/32; both ends are where the criterion's eigenvalue (and the
+# JSR) reaches 1, so with both ends closed the printed range is the exact set: `confirmed`.
+
+
+def _perturbation(d: dict, side: str) -> dict:
+    return next(e for e in d["perturbations"] if e["side"] == side)
+
+
+def _first_support(s: dict) -> tuple[int, int]:
+    return next((e, i) for e, per_e in enumerate(s["edges"]) for i, x in enumerate(per_e) if "support" in x)
+
+
+def _first_definitional(s: dict) -> tuple[int, int]:
+    return next((e, i) for e, per_e in enumerate(s["edges"]) for i, x in enumerate(per_e) if "vertex" in x)
+
+
+def test_six_point_c1_ends_are_closed(workspace):
+    assert workspace.check(C + "thm4.2") == 0
+    entry = workspace.verdicts()[C + "thm4.2"]
+    truth = entry["truth"]
+    assert truth["undecided"] == []
+    (holds,) = truth["holds"]
+    assert holds["lo"]["exact"].startswith("the root of ") and not holds["lo"]["closed"]
+    assert holds["hi"]["exact"].startswith("the root of ") and not holds["hi"]["closed"]
+    assert entry["verdict"] == "confirmed"
+
+
+def _unit_support(s: dict) -> None:
+    """The support of the first combination replaced by the small unit vertices: the coefficients grow."""
+    e, i = _first_support(s)
+    size = len(s["cells"][0]["centre"])
+    s["edges"][e][i]["support"] = list(range(2, 2 + size))
+
+
+def _flip_factor(s: dict) -> None:
+    e, i = _first_definitional(s)
+    s["edges"][e][i]["factor"] *= -1
+
+
+PERTURBATIONS = {  # name -> (side, change, the check that must catch it)
+    "the centre of a cell": ("hi", lambda s: s["cells"][0]["centre"].__setitem__(0, "1/3"),
+                             "cell 0: the eigenpair is not enclosed at the start (Krawczyk)"),
+    "a cell beyond b": ("hi", lambda s: s["cells"].append(dict(s["cells"][-1], end=str(
+        Fraction(s["cells"][-1]["end"]) + Fraction(1, 2**50)))), "s x < 1 at the start is not shown"),
+    "a radius": ("lo", lambda s: s["cells"][-1].__setitem__("radius", "1/1180591620717411303424"),
+                 "the eigenpair is not enclosed"),
+    "the last cell dropped": ("hi", lambda s: s["cells"].pop(), "the cells do not reach b"),
+    "a support": ("hi", _unit_support, "sum |lambda| <= 1 is not shown"),
+    "a definitional factor": ("lo", _flip_factor, "the image is not the stated vertex by definition"),
+    "a vertex path": ("lo", lambda s: s["vertices"][-1].__setitem__(1, s["vertices"][-1][1] + "1"),
+                      "the image is not the stated vertex by definition"),
+    "the mirror flag": ("lo", lambda s: s.__setitem__("mirror", False), "a vertex is malformed"),
+    "the unit vertices": ("hi", lambda s: s["vertices"].pop(2), "the unit vertices are missing"),
+    "the product word": ("hi", lambda s: s.__setitem__("word", [1]), "no refutation of T_w has a refuted cell starting at b"),
+    "the eigenvalue's sign": ("lo", lambda s: s.__setitem__("sign", -1), "the image is not the stated vertex by definition"),
+    "c past a crossing": ("hi", lambda s: s.__setitem__("c", "-1/5"), "det(s I - T_w) has a root on [c, b)"),
+    "the unit": ("hi", lambda s: s.__setitem__("unit", "4"), "is not shown"),
+    "c beyond b": ("lo", lambda s: s.__setitem__("c", "-1/16"), "c does not lie on the stated side of b"),
+}
+
+
+@pytest.mark.parametrize("name", sorted(PERTURBATIONS))
+def test_corrupt_perturbation_is_rejected(workspace, capsys, name):
+    side, change, check = PERTURBATIONS[name]
+    workspace.reject(C + "thm4.2", lambda d: change(_perturbation(d, side)), check, capsys)

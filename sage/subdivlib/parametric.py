@@ -31,7 +31,7 @@ from typing import Any
 import numpy as np
 from sage.all__sagemath_modules import AA, QQ, RIF, PolynomialRing, RealIntervalField, matrix, vector
 
-from . import encode, jsr
+from . import encode, jsr, perturbation
 from .algebraic import RealAlgebraic, real_roots_of, simplest_between
 from .refutation import word_product
 from .transition import DifferenceScheme
@@ -58,6 +58,7 @@ class Segment:
 @dataclass
 class Attempt:
     segment: Segment | None = None
+    perturbed: Any = None  # a perturbation.Perturbation
     reason: str = ""  # why no segment was found
 
 
@@ -437,6 +438,33 @@ def refuted_ends(refutations: list[Any]) -> tuple[list[RealAlgebraic], list[Real
     return lowers, uppers
 
 
+def _refuting(refutations: list[Any], b: RealAlgebraic, side: str, c: Any) -> tuple[Any, Any] | None:
+    """The refutation whose refuted cell starts at ``b`` (beyond it on ``side``) and whose cell on the
+    other side of ``b`` is not refuted and contains ``c``: its cells and the rational ``far`` ending the
+    cover (``b`` itself if rational, else the isolating interval's end beyond ``b``)."""
+    for cells in refutations:
+        for i, x in enumerate(cells.candidates):
+            if x != b:
+                continue
+            beyond, inner = (i + 1, i) if side == "hi" else (i, i + 1)
+            previous = cells.candidates[i - 1] if side == "hi" and i > 0 else (
+                cells.candidates[i + 1] if side == "lo" and i + 1 < len(cells.candidates) else None)
+            inside = previous is None or (_float(previous) < float(c) if side == "hi" else _float(previous) > float(c))
+            if cells.refuted[beyond] and not cells.refuted[inner] and inside:
+                far = b.rational() if b.is_rational() else (b.hi if side == "hi" else b.lo)
+                return cells, far
+    return None
+
+
+def _perturbed(ds: DifferenceScheme, b: RealAlgebraic, side: str, c: Any, refutations: list[Any]) -> Attempt:
+    found = _refuting(refutations, b, side, c)
+    if found is None:
+        return Attempt(reason="no refutation starts at b with a stable cell reaching the certified set")
+    cells, far = found
+    result = perturbation.close(ds, b, _float(b), c, side, tuple(cells.word), far)
+    return Attempt(reason=result) if isinstance(result, str) else Attempt(perturbed=result)
+
+
 def close_ends(ds: DifferenceScheme, union: list[tuple[Any, Any]], refutations: list[Any], length: int) -> list[End]:
     """For each end of each certified interval that a refuted cell starts beyond, a segment up to it."""
     lowers, uppers = refuted_ends(refutations)
@@ -450,19 +478,20 @@ def close_ends(ds: DifferenceScheme, union: list[tuple[Any, Any]], refutations: 
                                        ("lo", max(below, key=_float, default=None), lo, hi)):
             if b is None:
                 continue
-            if size > MAX_SIZE:
-                result.append(End(b, side, Attempt(reason=f"not attempted: the transition matrices have order "
-                                                          f"{size} > {MAX_SIZE} (symbolic determinants too large)")))
-                continue
-            attempt = Attempt(reason="no segment")
+            attempt = Attempt(reason=f"not attempted: the transition matrices have order {size} > {MAX_SIZE} "
+                                     "(symbolic determinants too large)")
             gap = abs(_float(b) - float(inner))
-            for factor in REACH:
+            for factor in REACH if size <= MAX_SIZE else ():
                 c = inner if factor == 1 else _toward(_float(b), gap * factor, side, outer)
                 if c is None:
                     break
                 attempt = close_end(ds, b, c, length, prover)
                 if attempt.segment is not None:
                     break
+            if attempt.segment is None:
+                perturbed = _perturbed(ds, b, side, inner, refutations)
+                attempt = perturbed if perturbed.perturbed is not None else Attempt(
+                    reason=f"{attempt.reason}; at b: {perturbed.reason}")
             result.append(End(b, side, attempt))
     return result
 

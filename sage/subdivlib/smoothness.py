@@ -23,7 +23,7 @@ from typing import Any
 import numpy as np
 from sage.all__sagemath_modules import QQ, QQbar, PolynomialRing
 
-from . import contraction, encode, jsr, parametric
+from . import contraction, encode, jsr, parametric, perturbation
 from .criterion import roots_inside
 from .refutation import WordCells, charpoly, not_stable_at, refuted_intervals, word_cells
 from .scheme import Scheme
@@ -355,8 +355,9 @@ def certificate(scheme: Scheme, level: int, criterion_cells: list[tuple[Any, Any
         "pieces": [_piece(p) for p in cover.pieces],
         "certified": [[encode.rational(lo), encode.rational(hi)] for lo, hi in merged(cover.pieces)],
         "ends": [parametric.segment_entry(e.attempt.segment) for e in data["ends"] if e.attempt.segment],
+        "perturbations": [perturbation.entry(e.attempt.perturbed) for e in data["ends"] if e.attempt.perturbed],
         "open_ends": [{"b": encode.algebraic(e.b), "side": e.side, "reason": e.attempt.reason}
-                      for e in data["ends"] if e.attempt.segment is None],
+                      for e in data["ends"] if e.attempt.segment is None and e.attempt.perturbed is None],
     })
     return body
 

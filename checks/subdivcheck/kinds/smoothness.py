@@ -25,7 +25,7 @@ from fractions import Fraction
 import flint
 import sympy
 
-from .. import exact, parametric
+from .. import exact, parametric, perturbation
 from ..parametric import simplest_between
 from ..difference import (Difference, difference, divide, mask_polys, not_stable, outside_count, require, scaled,
                           verify_piece, word_product)
@@ -362,6 +362,8 @@ def verify(scheme: SchemeEntry, certificate: dict) -> dict:
             "the certified union differs from the union of the verified pieces (a piece is missing or altered)")
     facts["ends"] = [parametric.verify_segment(d, entry, scheme.parameter, f"parametric end {i}")
                      for i, entry in enumerate(certificate.get("ends", []))]
+    facts["ends"] += [perturbation.verify(d, entry, facts["refuted"], f"perturbation segment {i}")
+                      for i, entry in enumerate(certificate.get("perturbations", []))]
     for i, entry in enumerate(certificate.get("open_ends", [])):
         verify_open_end(facts, entry, f"open end {i}")
     return facts

@@ -1,0 +1,210 @@
+"""Perturbation segments, re-verified by ball arithmetic (python-flint ``arb``): ``C^k`` on ``[c, b)`` from
+an invariant polytope that moves with ``t`` (docs/DESIGN.md, "Exact ends"; checks/FORMAT.md,
+"Perturbation segments").
+
+``w`` (length ``L``) is the word of a verified refutation whose refuted cell starts at ``b``. The
+vertices are ``v = T_path r / mu^|path|`` (``path`` the letters applied first to last) over the roots
+``r_0`` (an eigenvector of ``T_w(t)`` for a real eigenvalue ``x(t)``, component ``column`` equal to 1),
+``J r_0`` (``mirror``: only if ``J T_e J = T_(a-1-e)``, checked exactly; then ``T_(mirror w) J r_0 = x J r_0``)
+and ``unit`` times each unit vector (all listed: ``P`` is full-dimensional); ``mu = (s x)^(1/L)``. An
+image ``T_e v / mu`` is either a vertex by definition (``vertex``, ``factor``: the same root and path
+after removing leading copies of the applied cycle, each a factor ``s``, since ``T_w r_0 = s mu^L r_0``)
+or has a ``support``. On each cell (sub-interval from the previous end to ``end``, ``t`` one ball):
+
+- Krawczyk: with ``z`` the eigenpair (``z_column = x``), ``F(z) = T_w v - x v``, ``Z = centre +- radius``
+  and ``R`` the midpoint of ``J_F(centre)^-1``, ``K = centre - R F(centre) + (I - R J_F(Z)) (Z - centre)``
+  inside ``Z`` proves exactly one eigenpair in ``Z`` for every ``t`` of the ball (so ``x(t)`` is
+  continuous on the cell), enclosed by ``K``; at the cell's start (a point) ``s x < 1``, on the cell
+  ``s x > 0``;
+- ``T_path(t)`` is enclosed by its exact Taylor expansion about the cell's middle (``C_0 +- sum_k
+  |C_k| r^k``), so the vertex balls do not wrap along a path;
+- for every support image, the ball solution of ``V_S lambda = T_e v_i / mu`` (an enclosure of the
+  solution for every point matrix in the balls, so for each true ``t``) has ``sum |lambda| <= 1``.
+
+Then ``T_e P(t) subset mu(t) P(t)`` and ``JSR(t) <= mu(t)`` on the cover of ``[c, b]``. ``mu < 1`` on
+``[c, b)``: ``x(t) = s`` only at roots of ``chi(s; t) = det(s I - T_w(t))`` (the refutation's verified
+characteristic polynomial), and it has none on ``[c, b)``. Nothing is searched: the certificate gives
+the cells, the centres and radii, the supports.
+"""
+from __future__ import annotations
+
+from math import comb
+
+import flint
+
+from .exact import CertificateError, algebraic, equal, fq
+from .parametric import Closed, Segment
+
+PREC = 53  # bits of the balls (arb's preconditioned solve; the prover's precision)
+
+
+def _require(condition: bool, message: str) -> None:
+    if not condition:
+        raise CertificateError(message)
+
+
+def _pm(radius: flint.fmpq) -> flint.arb:
+    edge = flint.arb(radius)
+    return edge.union(-edge)
+
+
+def _identity(n: int) -> flint.fmpq_mat:
+    return flint.fmpq_mat(n, n, [int(i == j) for i in range(n) for j in range(n)])
+
+
+class Taylor:
+    """``T_path(t)`` about ``m`` with ``|t - m| <= r``: exact coefficient matrices of ``(t - m)^k``."""
+
+    def __init__(self, d, m: flint.fmpq, r: flint.fmpq):
+        self.n, self.r = d.size, r
+        self.factors = [[sum((powers[k] * comb(k, j) * m ** (k - j) for k in range(j, len(powers))),
+                             flint.fmpq_mat(d.size, d.size)) for j in range(len(powers))] for powers in d.powers]
+        self.memo: dict[tuple[int, ...], list[flint.fmpq_mat]] = {(): [_identity(d.size)]}
+
+    def expansion(self, path: tuple[int, ...]) -> list[flint.fmpq_mat]:
+        if path not in self.memo:
+            inner, outer = self.expansion(path[:-1]), self.factors[path[-1]]
+            result = [flint.fmpq_mat(self.n, self.n) for _ in range(len(inner) + len(outer) - 1)]
+            for i, a in enumerate(outer):
+                for j, c in enumerate(inner):
+                    result[i + j] = result[i + j] + a * c
+            self.memo[path] = result
+        return self.memo[path]
+
+    def ball(self, path: tuple[int, ...]) -> flint.arb_mat:
+        coefficients, n = self.expansion(path), self.n
+        return flint.arb_mat(n, n, [flint.arb(coefficients[0][i, j]) + _pm(sum(
+            (abs(c[i, j]) * self.r ** k for k, c in enumerate(coefficients) if k), flint.fmpq(0)))
+            for i in range(n) for j in range(n)])
+
+
+def krawczyk(product: flint.arb_mat, column: int, centre: list[flint.fmpq], radius: flint.fmpq) -> list | None:
+    """The enclosure ``K`` of the unique eigenpair in ``Z`` (module docstring), or ``None``."""
+    n = product.nrows()
+
+    def jacobian(z: list[flint.arb]) -> flint.arb_mat:
+        v = [flint.arb(1) if k == column else z[k] for k in range(n)]
+        return flint.arb_mat(n, n, [-v[r] if k == column else product[r, k] - (z[column] if r == k else 0)
+                                    for r in range(n) for k in range(n)])
+
+    mid = [flint.arb(c) for c in centre]
+    v = flint.arb_mat(n, 1, [flint.arb(1) if k == column else mid[k] for k in range(n)])
+    try:
+        inverse = jacobian(mid).inv().mid()
+    except ZeroDivisionError:
+        return None
+    offset = flint.arb_mat(n, 1, [_pm(radius) for _ in range(n)])
+    box = [c + _pm(radius) for c in mid]
+    k = (flint.arb_mat(n, 1, mid) - inverse * (product * v - v * mid[column])
+         + (flint.arb_mat(_identity(n)) - inverse * jacobian(box)) * offset)
+    return [k[r, 0] for r in range(n)] if all(abs(k[r, 0] - mid[r]) < flint.arb(radius) for r in range(n)) else None
+
+
+def canonical(root: int, path: tuple[int, ...], word: tuple[int, ...], sign: int,
+              arity: int) -> tuple[int, tuple[int, ...], int]:
+    """``T_path r / mu^|path| = factor T_path' r / mu^|path'|``: leading copies of the applied cycle removed."""
+    if root > 1:
+        return root, path, 1
+    cycle = tuple(reversed(word)) if root == 0 else tuple(arity - 1 - e for e in reversed(word))
+    factor = 1
+    while path[:len(cycle)] == cycle:
+        path, factor = path[len(cycle):], factor * sign
+    return root, path, factor
+
+
+def _mirrored(d) -> bool:
+    n, a = d.size, len(d.matrices)
+    return all(d.matrices[e][n - 1 - i][n - 1 - j] == d.matrices[a - 1 - e][i][j]
+               for e in range(a) for i in range(n) for j in range(n))
+
+
+def _chi_at(chi: tuple, value: int) -> flint.fmpq_poly:
+    """``chi(value; t)`` for ``chi`` given by its coefficients in ``x`` (polynomials in ``t``)."""
+    return sum((c * value**i for i, c in enumerate(chi)), flint.fmpq_poly([]))
+
+
+def verify(d, entry: dict, refuted: list[tuple], where: str) -> Closed:
+    """Re-verify one perturbation segment against the difference scheme ``d`` and the verified refuted
+    cells ``(lower, upper, word, chi)`` of the same certificate."""
+    try:
+        c, b, side = fq(entry["c"]), algebraic(entry["b"]), str(entry["side"])
+        word, sign, column = tuple(int(e) for e in entry["word"]), int(entry["sign"]), int(entry["column"])
+        mirror, unit = bool(entry["mirror"]), fq(entry["unit"])
+        vertices = [(int(root), tuple(int(e) for e in path)) for root, path in entry["vertices"]]
+        edges, cells = entry["edges"], entry["cells"]
+    except (KeyError, TypeError, ValueError) as error:
+        raise CertificateError(f"{where}: malformed perturbation segment ({error})") from None
+    n, arity = d.size, len(d.matrices)
+    segment = Segment(c, b, side)
+    _require(sign in (1, -1) and word and all(0 <= e < arity for e in word) and 0 <= column < n,
+             f"{where}: malformed word, sign or column")
+    chi = next((cell[3] for cell in refuted if list(cell[2]) == list(word)
+                and cell[0 if side == "hi" else 1] is not None and equal(b, cell[0 if side == "hi" else 1])), None)
+    _require(chi is not None, f"{where}: no refutation of T_w has a refuted cell starting at b")
+    _require(segment.root_free(_chi_at(chi, sign)), f"{where}: det(s I - T_w) has a root on [c, b): mu may reach 1")
+    _require(not mirror or _mirrored(d), f"{where}: the mirror root needs J T_e J = T_(a-1-e), which fails")
+    _require(unit > 0 and all((2 + i, ()) in vertices for i in range(n)), f"{where}: the unit vertices are missing")
+    _require(all(0 <= r < 2 + n and (r != 1 or mirror) and all(0 <= e < arity for e in p) for r, p in vertices),
+             f"{where}: a vertex is malformed")
+    _require(len(edges) == arity and all(len(per_e) == len(vertices) for per_e in edges),
+             f"{where}: one edge per vertex and T_e")
+    index = {v: i for i, v in enumerate(vertices)}
+    supports = []
+    for e, per_e in enumerate(edges):
+        for i, edge in enumerate(per_e):
+            label = f"{where}: T_{e} v_{i}"
+            if "support" in edge:
+                support = [int(j) for j in edge["support"]]
+                _require(len(support) == n and len(set(support)) == n and all(0 <= j < len(vertices) for j in support),
+                         f"{label}: support {support} is malformed")
+                supports.append((e, i, support))
+                continue
+            root, path, factor = canonical(vertices[i][0], vertices[i][1] + (e,), word, sign, arity)
+            _require(index.get((root, path)) == edge.get("vertex") and factor == edge.get("factor"),
+                     f"{label}: the image is not the stated vertex by definition")
+    ends = [fq(cell["end"]) for cell in cells]
+    starts = [c] + ends[:-1]
+    toward = 1 if side == "hi" else -1
+    _require(ends and all((e - s) * toward > 0 for s, e in zip(starts, ends)),
+             f"{where}: the cells do not run from c towards b")
+    far = b.rational if b.rational is not None else (b.hi if side == "hi" else b.lo)
+    _require((ends[-1] - far) * toward >= 0, f"{where}: the cells do not reach b")
+    saved, flint.ctx.prec = flint.ctx.prec, PREC
+    try:
+        for k, (cell, start, end) in enumerate(zip(cells, starts, ends)):
+            _verify_cell(d, cell, start, end, word, sign, column, unit, vertices, supports, f"{where}: cell {k}")
+    finally:
+        flint.ctx.prec = saved
+    return Closed(c, b, side, word, len(vertices))
+
+
+def _verify_cell(d, cell: dict, start: flint.fmpq, end: flint.fmpq, word: tuple[int, ...], sign: int, column: int,
+                 unit: flint.fmpq, vertices: list, supports: list, where: str) -> None:
+    n, cycle = d.size, tuple(reversed(word))
+    try:
+        centre, radius = [fq(x) for x in cell["centre"]], fq(cell["radius"])
+    except (KeyError, TypeError, ValueError) as error:
+        raise CertificateError(f"{where}: malformed cell ({error})") from None
+    _require(len(centre) == n and radius > 0, f"{where}: malformed centre or radius")
+    first = krawczyk(Taylor(d, start, flint.fmpq(0)).ball(cycle), column, centre, radius)
+    _require(first is not None, f"{where}: the eigenpair is not enclosed at the start (Krawczyk)")
+    _require(sign * first[column] < 1, f"{where}: s x < 1 at the start is not shown")
+    taylor = Taylor(d, (start + end) / 2, abs(end - start) / 2)
+    z = krawczyk(taylor.ball(cycle), column, centre, radius)
+    _require(z is not None and sign * z[column] > 0, f"{where}: the eigenpair is not enclosed (Krawczyk)")
+    mu = (sign * z[column]) ** (flint.arb(1) / len(word))
+    r0 = [flint.arb(1) if k == column else z[k] for k in range(n)]
+    roots = [r0, r0[::-1]] + [[flint.arb(unit) if j == i else flint.arb(0) for j in range(n)] for i in range(n)]
+
+    def value(root: int, path: tuple[int, ...]) -> flint.arb_mat:
+        return taylor.ball(path) * flint.arb_mat(n, 1, roots[root]) / mu ** len(path)
+
+    columns = [value(r, p) for r, p in vertices]
+    for e, i, support in supports:
+        basis = flint.arb_mat(n, n, [columns[j][r, 0] for r in range(n) for j in support])
+        try:
+            coefficients = basis.solve(value(vertices[i][0], vertices[i][1] + (e,)), algorithm="precond")
+        except ZeroDivisionError:
+            raise CertificateError(f"{where}: T_{e} v_{i}: the support matrix is not shown invertible") from None
+        total = sum((abs(coefficients[r, 0]) for r in range(n)), flint.arb(0))
+        _require(total <= 1, f"{where}: T_{e} v_{i}: sum |lambda| <= 1 is not shown ({total})")
