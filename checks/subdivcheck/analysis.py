@@ -162,20 +162,23 @@ def _range(scheme: SchemeEntry, entry: dict) -> dict:
     truth = smoothness.truth(facts, parts, scheme.parameter, necessary)
     return {"level": facts["level"], "holds": parts, "fails": refuted,
             "text": smoothness.derived_text(facts, parts, scheme.parameter), "truth": truth,
-            "unclosed_reason": unclosed_reason(facts, scheme.parameter, necessary) if truth["undecided"] else None}
+            "unclosed_reason": unclosed_reason(facts, entry, scheme.parameter, necessary) if truth["undecided"] else None}
 
 
-def unclosed_reason(facts: dict, name: str, necessary: bool) -> str:
-    """Why the ends of the undecided intervals of a level are not closed (issue #12): the segment
-    method certifies closed pieces only, so it cannot reach an end where the JSR tends to 1."""
+def unclosed_reason(facts: dict, entry: dict, name: str, necessary: bool) -> str:
+    """Why the ends of the undecided intervals of a level are not closed (issue #12): the prover's
+    reasons for the ends it left open (``open_ends``), else why no end was attempted."""
     k, d = facts["level"], facts["difference"]
+    if necessary and entry.get("open_ends"):
+        return "; ".join(f"{name} = {e['b'].get('approx', '?')[:12]} ({'upper' if e['side'] == 'hi' else 'lower'} end): "
+                         f"{e['reason']}" for e in entry["open_ends"])
     if not necessary:
         return (f"C^{k} is not certified false anywhere: the failure of the criterion implies 'not C^{k}' only "
                 f"with stable shifts, which are not certified for this mask")
     if d is not None and d.degree >= 2:
         return (f"the mask is not affine in {name} (the transition matrices of q_{k} have degree {d.degree} in {name}): "
                 f"the pieces are certified on closed segments by the Bernstein coefficients of T_e({name}), which "
-                f"cannot reach an end where the JSR tends to 1, and no parametric invariant polytope is tried")
+                f"cannot reach an end where the JSR tends to 1")
     return ("no certified polytope piece reaches these ends within the search limits (--polytopes, "
             "--scan-points): a fixed polytope norm cannot reach an end where the JSR tends to 1")
 

@@ -130,7 +130,7 @@ def summary(a: dict[str, Any]) -> str:
         elif a["holder_lower"] is not None:
             lines.append(f"Hoelder exponent in [{a['holder_lower']}, {a['holder_upper']}]")
     for r in a.get("ranges", []):
-        holds = " U ".join(f"[{lo}, {hi}]" for lo, hi in r["holds"]) or "nowhere"
+        holds = " U ".join(_interval(i) for i in r["truth"]["holds"]) or "nowhere"
         fails = " U ".join(f"({_end(lo, '-oo')}, {_end(hi, 'oo')})" for lo, hi in r["fails"]) or "nowhere"
         undecided = " U ".join(_interval(i) for i in r["truth"]["undecided"]) or "nowhere"
         lines.append(f"C^{r['k']}: certified on {holds}; certified false on {fails}; undecided on {undecided}")

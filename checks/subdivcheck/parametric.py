@@ -22,6 +22,7 @@ is searched or solved: the resultants, determinant and root isolation are comput
 """
 from __future__ import annotations
 
+import json
 from dataclasses import dataclass
 from fractions import Fraction
 
@@ -46,7 +47,7 @@ def decode(data: dict, name: str, where: str) -> flint.fmpq_mpoly:
     try:
         for i, row in enumerate(data["coeffs"]):
             for j, c in enumerate(row):
-                value = fq(c)
+                value = flint.fmpq(c) if isinstance(c, str) else fq(c)
                 if value != 0:
                     terms[(i, j)] = value
     except (TypeError, ValueError):
@@ -98,14 +99,17 @@ def between(lo: flint.fmpq, hi: flint.fmpq) -> flint.fmpq:
     return flint.fmpq(value.numerator, value.denominator)
 
 
+_FACTORS: dict[str, list[flint.fmpq_poly]] = {}  # the monic irreducible factors, per polynomial
+
+
 def _irreducible_factors(polys: list[flint.fmpq_poly]) -> list[flint.fmpq_poly]:
     found: list[flint.fmpq_poly] = []
     for r in polys:
         if r.degree() > 0:
-            for f, _ in r.factor()[1]:
-                f = f / f.coeffs()[-1]
-                if f not in found:
-                    found.append(f)
+            key = str(r)
+            if key not in _FACTORS:
+                _FACTORS[key] = [f / f.coeffs()[-1] for f, _ in r.factor()[1]]
+            found += [f for f in _FACTORS[key] if f not in found]
     return found
 
 
@@ -225,8 +229,14 @@ class Branch:
 
     def __init__(self, p: flint.fmpq_mpoly, index: int):
         self.p, self.index = p, index
+        self.roots: dict[flint.fmpq, tuple[flint.fmpq_poly, Root]] = {}
 
     def root(self, value: flint.fmpq) -> tuple[flint.fmpq_poly, Root]:
+        if value not in self.roots:
+            self.roots[value] = self._root(value)
+        return self.roots[value]
+
+    def _root(self, value: flint.fmpq) -> tuple[flint.fmpq_poly, Root]:
         q = at_t(self.p, value)
         coeffs = q.coeffs()
         bound = 1 + max(abs(c) for c in coeffs[:-1]) / abs(coeffs[-1]) if q.degree() > 0 else flint.fmpq(1)
@@ -293,8 +303,20 @@ class Closed:
     vertices: int
 
 
+_VERIFIED: dict[tuple, Closed] = {}  # segments already verified, by transition matrices and entry
+
+
 def verify_segment(d, entry: dict, name: str, where: str) -> Closed:
-    """Re-verify one segment of a continuity certificate against the checker's difference scheme ``d``."""
+    """Re-verify one segment of a continuity certificate against the checker's difference scheme ``d``
+    (a segment met again with the same transition matrices, as certificates that embed another's, is
+    not verified twice)."""
+    key = (d.key, name, json.dumps(entry, sort_keys=True))
+    if key not in _VERIFIED:
+        _VERIFIED[key] = _verify_segment(d, entry, name, where)
+    return _VERIFIED[key]
+
+
+def _verify_segment(d, entry: dict, name: str, where: str) -> Closed:
     try:
         c, b, side = fq(entry["c"]), algebraic(entry["b"]), str(entry["side"])
         index, raw_vertices, raw_combinations = int(entry["branch"]), entry["vertices"], entry["combinations"]

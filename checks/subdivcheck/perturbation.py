@@ -28,6 +28,7 @@ the cells, the centres and radii, the supports.
 """
 from __future__ import annotations
 
+import json
 from math import comb
 
 import flint
@@ -169,13 +170,19 @@ def verify(d, entry: dict, refuted: list[tuple], where: str) -> Closed:
              f"{where}: the cells do not run from c towards b")
     far = b.rational if b.rational is not None else (b.hi if side == "hi" else b.lo)
     _require((ends[-1] - far) * toward >= 0, f"{where}: the cells do not reach b")
-    saved, flint.ctx.prec = flint.ctx.prec, PREC
-    try:
-        for k, (cell, start, end) in enumerate(zip(cells, starts, ends)):
-            _verify_cell(d, cell, start, end, word, sign, column, unit, vertices, supports, f"{where}: cell {k}")
-    finally:
-        flint.ctx.prec = saved
+    key = (d.key, json.dumps(entry, sort_keys=True))
+    if key not in _CELLS_VERIFIED:  # certificates that embed another's share its cells
+        saved, flint.ctx.prec = flint.ctx.prec, PREC
+        try:
+            for k, (cell, start, end) in enumerate(zip(cells, starts, ends)):
+                _verify_cell(d, cell, start, end, word, sign, column, unit, vertices, supports, f"{where}: cell {k}")
+        finally:
+            flint.ctx.prec = saved
+        _CELLS_VERIFIED.add(key)
     return Closed(c, b, side, word, len(vertices))
+
+
+_CELLS_VERIFIED: set[tuple] = set()  # (transition matrices, entry) whose cells are verified
 
 
 def _verify_cell(d, cell: dict, start: flint.fmpq, end: flint.fmpq, word: tuple[int, ...], sign: int, column: int,

@@ -142,7 +142,9 @@ def test_four_point_family_ranges(tmp_path):
     assert any(Fraction(lo) <= Fraction(1, 10) and Fraction(19, 100) <= Fraction(hi) for lo, hi in c1["holds"])
     truth = c1["truth"]  # the exact sets, as in verdicts.json: C^1 fails from theta* on
     assert truth["level"] == 1 and truth["fails"][-1]["lo"]["exact"].startswith("the root of 32*t^3 + 4*t - 1 in [")
-    assert [i["lo"]["exact"] for i in truth["holds"]] == [lo for lo, _ in c1["holds"]]
+    # the parametric ends close the set (Hechler, Moessner and Reif: C^1 exactly on (0, theta*))
+    assert truth["undecided"] == [] and [i["lo"]["exact"] for i in truth["holds"]] == ["0"]
+    assert truth["holds"][0]["hi"]["exact"].startswith("the root of 32*t^3 + 4*t - 1 in [")
     checked = run("check", str(certificate), "--json")
     assert checked.returncode == 0 and json.loads(checked.stdout) == a
 

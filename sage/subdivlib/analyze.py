@@ -147,11 +147,13 @@ def analyze(scheme: Scheme, limits: smoothness.Limits, max_level: int) -> dict:
     except (ValueError, NotImplementedError) as error:
         body["huang"] = None
         body["huang_reason"] = str(error)
-    if parametric:
+    if parametric:  # the exact ends (parametric segments) for a mask affine in its parameter
+        affine = all(c.degree() <= 1 for c in scheme.mask.values())
         ranges = []
         for level in levels:
             _progress(f"level {level}: scanning {limits.scan_points} parameter values, then certifying")
-            ranges.append(smoothness.certificate(scheme, level, criterion_cells(analysis, level), {}, limits))
+            ranges.append(smoothness.certificate(scheme, level, criterion_cells(analysis, level), {}, limits,
+                                                 ends=affine))
         body["ranges"] = ranges
         return body
     _progress("deciding the continuity class level by level")

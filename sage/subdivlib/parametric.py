@@ -220,13 +220,17 @@ class Prover:
                     return f, index, sign
         return None
 
-    def eigenvectors(self, word: tuple[int, ...], p: Any, sign: int) -> list[list[Any]]:
+    def eigenvectors(self, word: tuple[int, ...], p: Any, sign: int, t: float, rho: float) -> list[list[Any]]:
         """For each word ``w'`` of length ``L`` with ``s mu^L`` an eigenvalue of ``T_w'`` too (``p`` divides
-        its characteristic polynomial there), a column of ``adj(T_w' - s mu^L I)`` mod ``p`` (non-zero)."""
+        its characteristic polynomial there), a column of ``adj(T_w' - s mu^L I)`` mod ``p`` (non-zero).
+        Only the words whose product has the eigenvalue ``s rho^L`` at ``t`` in floats are tried exactly."""
         mu = self.ring.gen()
         identity = self.mats[0].parent().identity_matrix()
+        floats, target = self.floats(t), sign * rho ** len(word)
         found = []
         for other in itertools.product(range(len(self.mats)), repeat=len(word)):
+            if np.abs(np.linalg.eigvals(jsr.product(floats, other)) - target).min() > 1e-6 * max(1.0, abs(target)):
+                continue
             shifted = word_product(self.mats, other) - sign * mu ** len(word) * identity
             if shifted.det() % p != 0:
                 continue
@@ -393,7 +397,7 @@ def close_end(ds: DifferenceScheme, b: RealAlgebraic, c: Any, length: int, prove
     p, index, sign = lead
     lo, hi, open_end = (c, b, "hi") if fb > fc else (b, c, "lo")
     reason = f"more than {MAX_VERTICES} vertices"
-    leading = prover.eigenvectors(word, p, sign)
+    leading = prover.eigenvectors(word, p, sign, t, rho)
     n = ds.matrices[0].nrows()
     units = [[prover.ring(QQ(1) / 1024 if r == i else 0) for r in range(n)] for i in range(n)]
     tries = [leading[:1], leading, leading + units, leading + prover.seeds(t, rho) + units]
