@@ -20,8 +20,10 @@ from typing import Any
 
 import sympy
 
-from . import exact
-from .difference import divide, mask_polys, require
+import flint
+
+from . import exact, perturbation
+from .difference import difference, divide, mask_polys, require
 from .exact import Algebraic, CertificateError
 from .kinds import criterion, point_smoothness, smoothness
 from .kinds.smoothness import Number, stable_shifts
@@ -135,6 +137,10 @@ def _continuity_class(scheme: SchemeEntry, certificate: dict, n: int) -> dict[st
                 "the Hoelder bound must use m / sigma^n at t = 0")
         result["holder"] = smoothness.holder_bounds(scheme, entry)
         result["holder_radius"] = (exact.q(entry["radius"]), len(entry["word"]))
+        if entry.get("extremal") is not None:  # verified whenever present; used where the bounds differ
+            extremal = _extremal(scheme, entry["extremal"], n)
+            if not result["holder"][2]:
+                result.update(extremal)
         low = Fraction(smoothness.floor4(result["holder"][0]))
         below = -(-low.numerator // low.denominator) - 1 if low > 0 else -1  # the largest k < low
         if below > (-1 if smooth is None else smooth):
@@ -211,12 +217,14 @@ def answers(facts: dict) -> dict[str, Any]:
         result["holder_upper"] = smoothness.floor4(lo) if attained and smoothness.floor4(lo) == smoothness.ceil4(hi) \
             else smoothness.ceil4(hi)
         result["holder_exact"] = bool(attained)
-        exact_value = _exact_exponent(facts["holder_radius"], facts["arity"]) if attained else None
+        exact_value = None if not attained or facts.get("holder_algebraic") else _exact_exponent(
+            facts["holder_radius"], facts["arity"])
         if exact_value is not None:
             result["holder_lower"] = result["holder_upper"] = exact_value
         if attained:
             r, length = facts["holder_radius"]
-            result["holder_value"] = {"exact": exact_value or f"-log_{facts['arity']}({r})" + (f"/{length}" if length > 1 else ""),
+            result["holder_value"] = {"exact": exact_value or facts.get("holder_algebraic")
+                                      or f"-log_{facts['arity']}({r})" + (f"/{length}" if length > 1 else ""),
                                       "decimal": lo.mid().str(10, radius=False)}
     if facts["parameter"] is not None:
         result["ranges"] = [{
@@ -236,6 +244,22 @@ def answers(facts: dict) -> dict[str, Any]:
 def _grammar(value: Any) -> str:
     """An exact value in the input grammar (``t^2``, not Python's ``t**2``)."""
     return str(value).replace("**", "^")
+
+
+def _extremal(scheme: SchemeEntry, entry: dict, n: int) -> dict[str, Any]:
+    """The exact Hoelder exponent from an extremal polytope (``perturbation.verify_extremal``):
+    ``JSR(m / sigma^n) = (s x)^(1/L)``, so the exponent is ``-log_a(s x) / L`` with ``x`` algebraic."""
+    d = difference(scheme, n - 1, value=sympy.Integer(0), scale=False)
+    f, lo, hi, length, sign = perturbation.verify_extremal(d, entry, "the extremal polytope of the Hoelder bound")
+    x = flint.arb(lo).union(flint.arb(hi))
+    flint.ctx.prec = 128
+    value = -(sign * x).log() / (length * flint.arb(scheme.arity).log())
+    per = f"/{length}" if length > 1 else ""
+    if f.degree() == 1:  # a rational eigenvalue
+        return {"holder": (value, value, True), "holder_algebraic": f"-log_{scheme.arity}({-sign * f.coeffs()[0]}){per}"}
+    text = (f"-log_{scheme.arity}({'x' if sign > 0 else '-x'}){per}"
+            + f", x the root of {smoothness.integer_text(f, 'x', '^')} in [{lo}, {hi}]")
+    return {"holder": (value, value, True), "holder_algebraic": text}
 
 
 def _exact_exponent(radius: tuple[sympy.Rational, int], arity: int) -> str | None:

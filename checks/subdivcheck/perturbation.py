@@ -33,7 +33,7 @@ from math import comb
 
 import flint
 
-from .exact import CertificateError, algebraic, equal, fq
+from .exact import CertificateError, algebraic, equal, fq, sturm_count
 from .parametric import Closed, Segment
 
 PREC = 53  # bits of the balls (arb's preconditioned solve; the prover's precision)
@@ -124,25 +124,19 @@ def _chi_at(chi: tuple, value: int) -> flint.fmpq_poly:
     return sum((c * value**i for i, c in enumerate(chi)), flint.fmpq_poly([]))
 
 
-def verify(d, entry: dict, refuted: list[tuple], where: str) -> Closed:
-    """Re-verify one perturbation segment against the difference scheme ``d`` and the verified refuted
-    cells ``(lower, upper, word, chi)`` of the same certificate."""
+def _polytope(d, entry: dict, where: str) -> tuple:
+    """The polytope part of a segment or extremal entry, with its definitional edges checked:
+    ``(word, sign, column, unit, vertices, supports)``."""
     try:
-        c, b, side = fq(entry["c"]), algebraic(entry["b"]), str(entry["side"])
         word, sign, column = tuple(int(e) for e in entry["word"]), int(entry["sign"]), int(entry["column"])
         mirror, unit = bool(entry["mirror"]), fq(entry["unit"])
         vertices = [(int(root), tuple(int(e) for e in path)) for root, path in entry["vertices"]]
-        edges, cells = entry["edges"], entry["cells"]
+        edges = entry["edges"]
     except (KeyError, TypeError, ValueError) as error:
         raise CertificateError(f"{where}: malformed perturbation segment ({error})") from None
     n, arity = d.size, len(d.matrices)
-    segment = Segment(c, b, side)
     _require(sign in (1, -1) and word and all(0 <= e < arity for e in word) and 0 <= column < n,
              f"{where}: malformed word, sign or column")
-    chi = next((cell[3] for cell in refuted if list(cell[2]) == list(word)
-                and cell[0 if side == "hi" else 1] is not None and equal(b, cell[0 if side == "hi" else 1])), None)
-    _require(chi is not None, f"{where}: no refutation of T_w has a refuted cell starting at b")
-    _require(segment.root_free(_chi_at(chi, sign)), f"{where}: det(s I - T_w) has a root on [c, b): mu may reach 1")
     _require(not mirror or _mirrored(d), f"{where}: the mirror root needs J T_e J = T_(a-1-e), which fails")
     _require(unit > 0 and all((2 + i, ()) in vertices for i in range(n)), f"{where}: the unit vertices are missing")
     _require(all(0 <= r < 2 + n and (r != 1 or mirror) and all(0 <= e < arity for e in p) for r, p in vertices),
@@ -163,6 +157,23 @@ def verify(d, entry: dict, refuted: list[tuple], where: str) -> Closed:
             root, path, factor = canonical(vertices[i][0], vertices[i][1] + (e,), word, sign, arity)
             _require(index.get((root, path)) == edge.get("vertex") and factor == edge.get("factor"),
                      f"{label}: the image is not the stated vertex by definition")
+    return word, sign, column, unit, vertices, supports
+
+
+def verify(d, entry: dict, refuted: list[tuple], where: str) -> Closed:
+    """Re-verify one perturbation segment against the difference scheme ``d`` and the verified refuted
+    cells ``(lower, upper, word, chi)`` of the same certificate."""
+    try:
+        c, b, side, cells = fq(entry["c"]), algebraic(entry["b"]), str(entry["side"]), entry["cells"]
+        word, sign = [int(e) for e in entry["word"]], int(entry["sign"])
+    except (KeyError, TypeError, ValueError) as error:
+        raise CertificateError(f"{where}: malformed perturbation segment ({error})") from None
+    segment = Segment(c, b, side)
+    chi = next((cell[3] for cell in refuted if list(cell[2]) == word
+                and cell[0 if side == "hi" else 1] is not None and equal(b, cell[0 if side == "hi" else 1])), None)
+    _require(chi is not None, f"{where}: no refutation of T_w has a refuted cell starting at b")
+    _require(segment.root_free(_chi_at(chi, sign)), f"{where}: det(s I - T_w) has a root on [c, b): mu may reach 1")
+    word, sign, column, unit, vertices, supports = _polytope(d, entry, where)
     ends = [fq(cell["end"]) for cell in cells]
     starts = [c] + ends[:-1]
     toward = 1 if side == "hi" else -1
@@ -185,8 +196,41 @@ def verify(d, entry: dict, refuted: list[tuple], where: str) -> Closed:
 _CELLS_VERIFIED: set[tuple] = set()  # (transition matrices, entry) whose cells are verified
 
 
+def verify_extremal(d, entry: dict, where: str) -> tuple[flint.fmpq_poly, flint.fmpq, flint.fmpq, int, int]:
+    """An extremal polytope at one point (constant matrices ``d``; checks/FORMAT.md, "Extremal
+    polytopes"): ``T_e P subset mu P`` with ``mu = (s x)^(1/L)``, ``x`` an eigenvalue of ``T_w``, so
+    ``JSR = mu`` exactly. Returns ``x`` as ``(f, lo, hi)`` (the irreducible factor of ``det(x I - T_w)``
+    with the only eigenvalue in ``(lo, hi]``), ``L`` and ``s``."""
+    word, sign, column, unit, vertices, supports = _polytope(d, entry, where)
+    _require(isinstance(entry.get("cells"), list) and len(entry["cells"]) == 1 and fq(entry["cells"][0]["end"]) == 0,
+             f"{where}: one cell at the point expected")
+    saved, flint.ctx.prec = flint.ctx.prec, PREC
+    try:
+        x = _verify_cell(d, entry["cells"][0], flint.fmpq(0), flint.fmpq(0), word, sign, column, unit, vertices,
+                         supports, f"{where}: the point", point=True)
+    finally:
+        flint.ctx.prec = saved
+    lo, hi = (flint.fmpq(*_exact(x.lower())), flint.fmpq(*_exact(x.upper())))
+    product = _identity(d.size)
+    for e in word:
+        product = product * d.at(e, flint.fmpq(0))
+    factors = [f / f.coeffs()[-1] for f, _ in product.charpoly().factor()[1]]
+    inside = [f for f in factors if f(lo) == 0 or sturm_count(f, lo, hi) > 0]
+    isolated = len(inside) == 1 and (sturm_count(inside[0], lo, hi) == 1 if inside[0](lo) != 0 else lo == hi)
+    _require(isolated, f"{where}: the eigenvalue x is not isolated by its enclosure")
+    return inside[0], lo, hi, len(word), sign
+
+
+def _exact(x: flint.arb) -> tuple[int, int]:
+    """The exact dyadic value of a ball of radius 0 as ``(numerator, denominator)``."""
+    m, e = x.mid().man_exp()
+    return (int(m) * 2 ** int(e), 1) if int(e) >= 0 else (int(m), 2 ** -int(e))
+
+
 def _verify_cell(d, cell: dict, start: flint.fmpq, end: flint.fmpq, word: tuple[int, ...], sign: int, column: int,
-                 unit: flint.fmpq, vertices: list, supports: list, where: str) -> None:
+                 unit: flint.fmpq, vertices: list, supports: list, where: str, point: bool = False) -> flint.arb:
+    """The checks of one cell (module docstring; ``point``: a single parameter value, no ``s x < 1``);
+    returns the ball of ``x``."""
     n, cycle = d.size, tuple(reversed(word))
     try:
         centre, radius = [fq(x) for x in cell["centre"]], fq(cell["radius"])
@@ -195,7 +239,7 @@ def _verify_cell(d, cell: dict, start: flint.fmpq, end: flint.fmpq, word: tuple[
     _require(len(centre) == n and radius > 0, f"{where}: malformed centre or radius")
     first = krawczyk(Taylor(d, start, flint.fmpq(0)).ball(cycle), column, centre, radius)
     _require(first is not None, f"{where}: the eigenpair is not enclosed at the start (Krawczyk)")
-    _require(sign * first[column] < 1, f"{where}: s x < 1 at the start is not shown")
+    _require(point or sign * first[column] < 1, f"{where}: s x < 1 at the start is not shown")
     taylor = Taylor(d, (start + end) / 2, abs(end - start) / 2)
     z = krawczyk(taylor.ball(cycle), column, centre, radius)
     _require(z is not None and sign * z[column] > 0, f"{where}: the eigenpair is not enclosed (Krawczyk)")
@@ -215,3 +259,4 @@ def _verify_cell(d, cell: dict, start: flint.fmpq, end: flint.fmpq, word: tuple[
             raise CertificateError(f"{where}: T_{e} v_{i}: the support matrix is not shown invertible") from None
         total = sum((abs(coefficients[r, 0]) for r in range(n)), flint.arb(0))
         _require(total <= 1, f"{where}: T_{e} v_{i}: sum |lambda| <= 1 is not shown ({total})")
+    return z[column]

@@ -84,6 +84,16 @@ def test_dubuc_deslauriers_binary(mask, holder, smooth, degree):
     assert a["reproduction_degree"] == degree and a["convergent"] is True
 
 
+def test_exact_hoelder_values_of_dubuc_deslauriers():
+    """An extremal polytope at rho(T_w): the exponent is exact. Pinned (Rioul 1992; Daubechies and
+    Lagarias 1992): 6-point log_2(64/9) = 2.830075, 8-point 3.551131 (an algebraic JSR)."""
+    six = analyze(2, "3/256,0,-25/256,0,150/256,1,150/256,0,-25/256,0,3/256")
+    assert six["holder_value"]["exact"] == "-log_2(9/64)"
+    eight = analyze(2, "-5/2048,0,49/2048,0,-245/2048,0,1225/2048,1,1225/2048,0,-245/2048,0,49/2048,0,-5/2048")
+    assert eight["holder_value"]["exact"].startswith("-log_2(x), x the root of ")
+    assert abs(float(eight["holder_value"]["decimal"]) - 3.551131) < 1e-6
+
+
 def test_dubuc_deslauriers_ternary():
     a = analyze(3, "-4/81,-5/81,0,30/81,60/81,1,60/81,30/81,0,-5/81,-4/81")
     assert contains(a, 4 - math.log(11, 3))
@@ -200,11 +210,16 @@ TAMPER = {
     "criterion cell": lambda d: d["huang"][1]["cells"][0].__setitem__("holds", not d["huang"][1]["cells"][0]["holds"]),
     "mask": lambda d: d["mask"]["coeffs"][0].__setitem__(0, "-1/8"),
     "format": lambda d: d.__setitem__("format", "something-else/1"),
+    "extremal centre": lambda d: d["holder"]["extremal"]["cells"][0]["centre"].__setitem__(0, "1/3"),
+    "extremal unit vertices": lambda d: d["holder"]["extremal"]["vertices"][
+        d["holder"]["extremal"]["vertices"].index([2, ""])].__setitem__(1, "0"),
 }
 
 #: The check (its message) that must catch each change.
 CAUGHT_BY = {
     "criterion cell": "decision at sample 0 differs",
+    "extremal centre": "the extremal polytope of the Hoelder bound: the point: the eigenpair is not enclosed",
+    "extremal unit vertices": "the extremal polytope of the Hoelder bound: the unit vertices are missing",
     "format": "not an analysis certificate",
     "hoelder radius": "rho(T_w) >= 1/3 does not hold",
     "mask": "the mask does not sum to the arity 2",

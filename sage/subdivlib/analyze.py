@@ -22,13 +22,14 @@ from typing import Any
 import tomllib
 from sage.all__sagemath_modules import QQ, PolynomialRing
 
-from . import encode, region, smoothness
+from . import encode, perturbation, region, smoothness
 from .definitions import DefinitionError, scheme_definition
 from .derive import Analysis, criterion_body, criterion_cells
 from .expression import parse_expression
 from .factorization import sigma
 from .reproduction_symbol import Symbol, multiplicity, refinement, reproduction_order, ring_of
 from .scheme import Scheme
+from .transition import difference_scheme
 
 FORMAT = "subdivcheck-analysis/1"
 REGION_FORMAT = "subdivcheck-region/1"
@@ -162,4 +163,10 @@ def analyze(scheme: Scheme, limits: smoothness.Limits, max_level: int) -> dict:
         _progress("bounding the Hoelder exponent")
         holder = smoothness.holder(scheme, QQ(0), n, limits)
         body["holder"] = None if holder is None else smoothness.holder_entry(holder)
+        if holder is not None:  # the JSR exactly, where an extremal polytope closes at rho(T_w)^(1/L)
+            _progress("an extremal polytope for the exact Hoelder exponent")
+            found = perturbation.extremal(difference_scheme(scheme.specialize(QQ(0)), n - 1, scale=False),
+                                          tuple(holder["word"]))
+            if found is not None:
+                body["holder"]["extremal"] = found
     return body

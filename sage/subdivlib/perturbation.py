@@ -149,7 +149,7 @@ def build(ds: DifferenceScheme, b_float: float, word: tuple[int, ...]) -> tuple 
     k = int(np.argmax(abs(values)))
     if abs(values[k].imag) > 1e-9:
         return "the leading eigenvalue at b is not real"
-    if sorted(abs(values))[-2] > abs(values[k]) * (1 - 1e-6):
+    if len(values) > 1 and sorted(abs(values))[-2] > abs(values[k]) * (1 - 1e-6):
         return "the leading eigenvalue of T_w at b is not simple in modulus"
     sign = 1 if values[k].real > 0 else -1
     mu = abs(values[k].real) ** (1 / len(word))
@@ -225,14 +225,15 @@ def krawczyk(product: flint.arb_mat, column: int, centre: list[flint.fmpq],
     return [k[r, 0] for r in range(n)] if inside else None
 
 
-def cell_holds(balls: Balls, segment: Perturbation, start: Any, end: Any, centre: list[Any], radius: Any) -> bool:
+def cell_holds(balls: Balls, segment: Perturbation, start: Any, end: Any, centre: list[Any], radius: Any,
+               point: bool = False) -> bool:
     """The checks of the module docstring on the sub-interval from ``start`` (towards ``c``) to ``end``
     (towards ``b``) (the prover's copy; the checker has its own)."""
     n, cycle = balls.n, tuple(reversed(segment.word))
     centre, radius = [fq(c) for c in centre], fq(radius)
     balls.centre(fq(start), flint.fmpq(0))  # at the start: s x(start) < 1
     first = krawczyk(balls.ball(cycle), segment.column, centre, radius)
-    if first is None or not segment.sign * first[segment.column] < 1:
+    if first is None or not (point or segment.sign * first[segment.column] < 1):
         return False
     balls.centre((fq(start) + fq(end)) / 2, abs(fq(end) - fq(start)) / 2)
     z = krawczyk(balls.ball(cycle), segment.column, centre, radius)
@@ -325,10 +326,32 @@ def entry(segment: Perturbation) -> dict:
     def edge(kind: str, data: Any) -> dict:
         return {"support": list(data)} if kind == "support" else {"vertex": int(data[0]), "factor": int(data[1])}
 
-    return {"c": encode.rational(segment.c), "b": encode.algebraic(segment.b), "side": segment.side,
+    return {"c": encode.rational(segment.c), "b": None if segment.b is None else encode.algebraic(segment.b), "side": segment.side,
             "word": list(segment.word), "sign": segment.sign, "column": segment.column, "mirror": segment.mirror,
             "unit": encode.rational(UNIT),
             "vertices": [[root, "".join(str(e) for e in path)] for root, path in segment.vertices],
             "edges": [[edge(*x) for x in per_e] for per_e in segment.edges],
             "cells": [{"end": encode.rational(end), "centre": [encode.rational(x) for x in centre],
                        "radius": encode.rational(radius)} for end, centre, radius in segment.cells]}
+
+
+def extremal(ds: DifferenceScheme, word: tuple[int, ...]) -> dict | None:
+    """At a single point (constant matrices): the invariant polytope of ``{T_e / mu}`` with
+    ``mu = rho(T_w)^(1/L)`` (checks/FORMAT.md, "Extremal polytopes"), so that ``JSR = mu`` exactly;
+    ``None`` where the polytope does not close or is not verified."""
+    built = build(ds, 0.0, word)
+    if isinstance(built, str):
+        return None
+    sign, column, mirror, vertices, edges = built
+    segment = Perturbation(QQ(0), None, "hi", word, sign, column, mirror, vertices, edges, [])
+    centre, radius = eigen_centre(ds, word, column, QQ(0), QQ(0))
+    saved, flint.ctx.prec = flint.ctx.prec, PREC
+    try:
+        holds = cell_holds(Balls(ds), segment, QQ(0), QQ(0), centre, radius, point=True)
+    finally:
+        flint.ctx.prec = saved
+    if not holds:
+        return None
+    data = entry(Perturbation(QQ(0), None, "hi", word, sign, column, mirror, vertices, edges,
+                              [(QQ(0), centre, radius)]))
+    return {k: v for k, v in data.items() if k not in ("c", "b", "side")}
