@@ -200,6 +200,9 @@ def ends_tex(cert: dict[str, Any] | None) -> str:
     closed = [rf"${candidate_end(e['b'], var, False).tex}$ by a parametric polytope "
               rf"($T_{{{''.join(str(x) for x in e['word'])}}}$, {len(e['vertices'])} vertices)"
               for e in cert.get("ends") or []]
+    closed += [rf"${candidate_end(e['b'], var, False).tex}$ by a parametric polytope in ball arithmetic "
+               rf"($T_{{{''.join(str(x) for x in e['word'])}}}$, {len(e['vertices'])} vertices, {len(e['cells'])} cells)"
+               for e in cert.get("perturbations") or []]
     left = [rf"${candidate_end(e['b'], var, False).tex}$ undecided ({T.text(str(e['reason']))})"
             for e in cert.get("open_ends") or []]
     return "; ".join(closed + left)

@@ -127,6 +127,8 @@ def test_the_report_says_how_each_end_was_closed():
     assert text.count("by a parametric polytope") == 2 and "$T_{01}$" in text and "$T_{0}$" in text
     text = ends_tex(json.loads((root / "proofs" / "huang2006" / "thm3.1.json").read_text()))
     assert "by a parametric polytope" in text and "undecided" in text
+    text = ends_tex(json.loads((root / "proofs" / "huang2006" / "thm4.2.json").read_text()))
+    assert text.count("by a parametric polytope in ball arithmetic") == 2 and "cells" in text
 
 
 # Perturbation segments (ball arithmetic; transition matrices of order 8): the six-point scheme's C^1
