@@ -73,10 +73,12 @@ class Taylor:
         return self.memo[path]
 
     def ball(self, path: tuple[int, ...]) -> flint.arb_mat:
-        coefficients, n = self.expansion(path), self.n
-        return flint.arb_mat(n, n, [flint.arb(coefficients[0][i, j]) + _pm(sum(
-            (abs(c[i, j]) * self.r ** k for k, c in enumerate(coefficients) if k), flint.fmpq(0)))
-            for i in range(n) for j in range(n)])
+        """``C_0 + sum_k C_k [-r^k, r^k]``: entry ``(i, j)`` has the radius ``sum_k |C_k[i, j]| r^k``."""
+        coefficients = self.expansion(path)
+        result = flint.arb_mat(coefficients[0])
+        for k, c in enumerate(coefficients[1:], 1):
+            result = result + flint.arb_mat(c) * _pm(self.r ** k)
+        return result
 
 
 def krawczyk(product: flint.arb_mat, column: int, centre: list[flint.fmpq], radius: flint.fmpq) -> list | None:
