@@ -121,7 +121,7 @@ def compare_necessity(claim: Claim, schemes: dict[str, SchemeEntry], certificate
         require(int(crit["level"]) == level and int(cont["level"]) == level, "a referenced certificate is of another level")
         components = criterion.verify(scheme, crit)
         parts = smoothness.merged(smoothness.verify(scheme, cont)["pieces"])
-        checked.append(f"{scheme.key} C^{level}: {len(parts)} certified interval(s)")
+        checked.append(f"{scheme.key} C^{level}: {len(parts)} certified interval{'' if len(parts) == 1 else 's'}")
         outside += [f"{scheme.key} is C^{level} on [{a}, {b}] (certificate of {entry['continuity']}), where Step 4 "
                     f"fails somewhere" for a, b in parts if not inside(components, a, b)]
     published = bool(claim.published["holds"])
