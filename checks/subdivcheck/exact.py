@@ -95,9 +95,9 @@ def _primitive(p: flint.fmpq_poly) -> flint.fmpq_poly:
 
 
 @lru_cache(maxsize=8192)
-def _sturm_sequence(coefficients: tuple[flint.fmpq, ...]) -> tuple[flint.fmpq_poly, ...]:
-    """The Sturm sequence of the polynomial with these coefficients (one per polynomial and process:
-    the root isolation of parametric ends counts on many intervals of the same polynomials)."""
+def _sturm_sequence(coefficients: tuple[int, ...]) -> tuple[flint.fmpq_poly, ...]:
+    """The Sturm sequence of the integer polynomial with these coefficients (one per polynomial and
+    process: the root isolation of parametric ends counts on many intervals of the same polynomials)."""
     p = flint.fmpq_poly(list(coefficients))
     sequence = [_primitive(p), _primitive(p.derivative())]
     while sequence[-1].degree() > 0:
@@ -109,14 +109,15 @@ def _sturm_sequence(coefficients: tuple[flint.fmpq, ...]) -> tuple[flint.fmpq_po
 
 
 def sturm_count(p: flint.fmpq_poly, lo: flint.fmpq, hi: flint.fmpq) -> int:
-    """Number of distinct real roots of ``p`` in the half-open interval ``(lo, hi]``. Each term of
-    the Sturm sequence is scaled by a positive rational to primitive integer coefficients (the signs,
-    hence the counts, are unchanged; the coefficients stay small)."""
-    sequence = _sturm_sequence(tuple(p.coeffs()))
+    """Number of distinct real roots of ``p`` in the half-open interval ``(lo, hi]``. The sequence is
+    that of ``p``'s integer numerator (``p`` times a positive integer: same roots), each term scaled
+    by a positive rational to primitive integer coefficients (the signs, hence the counts, are
+    unchanged; the coefficients stay small)."""
+    sequence = _sturm_sequence(tuple(int(c) for c in p.numer().coeffs()))
 
     def changes(x: flint.fmpq) -> int:
-        signs = [s for s in (sign(f(x)) for f in sequence) if s != 0]
-        return sum(1 for a, b in zip(signs, signs[1:]) if a != b)
+        positive = [value > 0 for value in (f(x) for f in sequence) if value]
+        return sum(a != b for a, b in zip(positive, positive[1:]))
 
     return changes(lo) - changes(hi)
 

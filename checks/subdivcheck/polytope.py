@@ -66,9 +66,9 @@ def verify_polytope_norm(matrices: Sequence[Sequence[flint.fmpq_mat]], vertices:
     for group, columns in images.items():
         basis = _ints(group, "basis")
         _require(len(basis) == n and all(0 <= j < m for j in basis), f"basis {tuple(basis)} is malformed")
-        sub = flint.fmpz_mat(n, n, [points[j][r] for r in range(n) for j in basis])
         try:
-            solution = sub.solve(flint.fmpz_mat(n, len(columns), [c[r] for r in range(n) for c, _ in columns]))
+            solution = flint.fmpz_mat([points[j] for j in basis]).transpose().solve(
+                flint.fmpz_mat([c for c, _ in columns]).transpose())
         except ZeroDivisionError:
             raise CertificateError(f"basis {tuple(basis)} is singular") from None
         numerator, denominator = solution.numer_denom()
