@@ -9,6 +9,7 @@ at ``D + 1`` points holds identically.
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
+from functools import lru_cache
 
 import flint
 import sympy
@@ -63,7 +64,14 @@ def build(mask: Mask, arity: int, offsets2: list[int], zero: sympy.Poly) -> list
 
 def polys(rows: list[list[sympy.Expr]], parameter: sympy.Symbol) -> list[list[sympy.Poly]]:
     """A matrix of expressions as polynomials in the parameter over QQ."""
-    return [[sympy.Poly(e, parameter, domain=sympy.QQ) for e in row] for row in rows]
+    return [[_poly(e, parameter) for e in row] for row in rows]
+
+
+@lru_cache(maxsize=None)
+def _poly(e: sympy.Expr, parameter: sympy.Symbol) -> sympy.Poly:
+    """One entry of ``polys`` (a matrix's entries are a few mask coefficients and zeros, each
+    converted once per process)."""
+    return sympy.Poly(e, parameter, domain=sympy.QQ)
 
 
 def in_parameter(f: sympy.Poly, t: sympy.Symbol) -> list[flint.fmpq_poly]:

@@ -10,6 +10,9 @@ checked exactly over ``QQ[t]``.
 """
 from __future__ import annotations
 
+import json
+from functools import lru_cache
+
 import flint
 import sympy
 
@@ -56,8 +59,15 @@ def laurent_of(mask: dict[int, sympy.Expr]) -> sympy.Expr:
 def same_entries(rows: list[list[sympy.Expr]], encoded: dict, t: sympy.Symbol) -> bool:
     claimed = encoded["entries"]
     return len(claimed) == len(rows) and all(
-        len(cr) == len(r) and all(sympy.expand(e - exact.poly({"vars": [str(t)], "coeffs": c}).as_expr()) == 0
-                                  for e, c in zip(r, cr)) for r, cr in zip(rows, claimed))
+        len(cr) == len(r) and all(_same_entry(e, json.dumps(c), t) for e, c in zip(r, cr))
+        for r, cr in zip(rows, claimed))
+
+
+@lru_cache(maxsize=None)
+def _same_entry(e: sympy.Expr, coefficients: str, t: sympy.Symbol) -> bool:
+    """A matrix entry equals the certificate's (coefficients in ``t``, as JSON text): once per
+    entry and process (the entries of all the matrices are a few mask coefficients and zeros)."""
+    return sympy.expand(e - exact.poly({"vars": [str(t)], "coeffs": json.loads(coefficients)}).as_expr()) == 0
 
 
 def difference_operator(n: int, order: int) -> sympy.Matrix:
@@ -213,7 +223,8 @@ def verify_romani(scheme: SchemeEntry, certificate: dict) -> list[dict]:
         claimed_h, claimed_r = exact.laurent_expr(level["huang"]), exact.laurent_expr(level["romani"])
         require(sympy.expand(claimed_h - laurent_of(huang)) == 0, f"Huang's d_{k} differs")
         require(sympy.expand(claimed_r - laurent_of(romani)) == 0, f"Romani's d_{k} differs")
-        ratio = sympy.cancel(claimed_h / claimed_r)
+        shifted = Z ** shift  # the expected ratio; any other is found by cancelling
+        ratio = shifted if sympy.expand(claimed_h - shifted * claimed_r) == 0 else sympy.cancel(claimed_h / claimed_r)
         transitions = {}
         for name, mask in (("huang", huang), ("romani", romani)):
             span, matrices = transition_matrices(mask, a, sympy.Integer(0))
@@ -263,7 +274,7 @@ def compare_romani(claim: Claim, schemes: dict[str, SchemeEntry], certificate: d
     require([e["scheme"] for e in entries] == list(schemes), "one entry per listed scheme, in order")
     printed = formula(claim.published["missing"], {"z", "a"}, f"{claim.id}: published.missing")
     published_error = bool(claim.published["in_error"])
-    per_scheme, all_ratios, consequential, factors = [], True, False, set()
+    per_scheme, all_ratios, consequential, ratios = [], True, False, []
     for entry in entries:
         scheme = schemes[entry["scheme"]]
         try:
@@ -273,7 +284,7 @@ def compare_romani(claim: Claim, schemes: dict[str, SchemeEntry], certificate: d
             raise CertificateError(f"scheme {scheme.key}: {error}") from None
         missing = sympy.expand(printed.subs(sympy.Symbol("a"), scheme.arity))
         all_ratios = all_ratios and all(sympy.expand(r["ratio"] - missing ** (r["k"] + 1)) == 0 for r in results)
-        factors |= {sympy.expand(sympy.simplify(r["ratio"] ** sympy.Rational(1, r["k"] + 1))) for r in results}
+        ratios += [(r["ratio"], r["k"]) for r in results]
         consequential = consequential or not all(r["invariant"] and r["same_matrix"] and r["same_transitions"]
                                                  for r in results)
         misaligned = sorted({(r["k"], r["mark"]) for r in results if not r["mixed_invariant"]})
@@ -289,6 +300,7 @@ def compare_romani(claim: Claim, schemes: dict[str, SchemeEntry], certificate: d
              "(Romani's d_k on Huang's window) can fail to be invariant.")
     published_value, derived_value = show([printed, published_error]), structured([printed, consequential])
     if not all_ratios:
+        factors = {sympy.expand(sympy.simplify(ratio ** sympy.Rational(1, k + 1))) for ratio, k in ratios}
         return Outcome("erratum", published_value, structured([sorted(factors, key=str), consequential]), None, None,
                        "Romani's and Huang's d_k do not differ by the printed factor. " + facts)
     if consequential == published_error:

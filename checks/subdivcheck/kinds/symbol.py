@@ -363,7 +363,7 @@ def compare_lemma(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outco
         return decide_text(claim, equal, "a(z) = sum a_n z^n", a,
                       f"The rules give the mask m_(r - 2l) = c_(r,l) and the symbol {show(a)}, a(1) = {one}.",
                       f"a(1) = {one} differs from the arity.")
-    d = [sympy.expand(sympy.diff(a, Z, k).subs(Z, 1)) for k in range(16)]
+    d = taylor(a, 1, 16, factorial=True)  # a^(k)(1)
     if lemma == "1":
         tau, test = sympy.Integer(0), sympy.expand(a - 2)
     elif lemma == "2":
