@@ -9,10 +9,10 @@ ones for every ``t`` of a set (a segment and its ends for ``T_e`` affine in ``t`
 coefficients; a box and its corners for ``T_e`` affine in each parameter), ``T_e(t) P subset gamma P``
 there, so the polytope norm of every product of length ``L`` is ``<= gamma^L`` and ``JSR <= gamma``.
 
-Each basis ``V_S`` is factored once: one exact integer solve ``V_S X = [N v_i ...]`` for all the images
-``M v_i = N v_i / D`` (``N`` integer, of every matrix and vertex) that the certificate expresses on
-``S``; with ``X = A / s`` (``A`` integer, ``s > 0``) the test ``sum |c| < 1`` is the integer comparison
-``sum_r |A_ri| < s D``.
+Each basis ``V_S`` is factored once: one fraction-free reduction of ``[V_S | N v_i ...]`` to
+``[s I | A]`` solves ``V_S X = [N v_i ...]`` for all the images ``M v_i = N v_i / D`` (``N`` integer,
+of every matrix and vertex) that the certificate expresses on ``S``; with ``X = A / s`` (``A``
+integer) the test ``sum |c| < 1`` is the integer comparison ``sum_r |A_ri| < |s| D``.
 """
 from __future__ import annotations
 
@@ -66,15 +66,14 @@ def verify_polytope_norm(matrices: Sequence[Sequence[flint.fmpq_mat]], vertices:
     for group, columns in images.items():
         basis = _ints(group, "basis")
         _require(len(basis) == n and all(0 <= j < m for j in basis), f"basis {tuple(basis)} is malformed")
-        try:
-            solution = flint.fmpz_mat([points[j] for j in basis]).transpose().solve(
-                flint.fmpz_mat([c for c, _ in columns]).transpose())
-        except ZeroDivisionError:
-            raise CertificateError(f"basis {tuple(basis)} is singular") from None
-        numerator, denominator = solution.numer_denom()
-        scale = int(denominator)
-        norms[group] = [(int(sum(map(abs, row))), scale * d)
-                        for row, (_, d) in zip(numerator.transpose().tolist(), columns)][::-1]
+        # fraction-free reduced row echelon form of [V_S | N v_i ...]: [s I | A] with V_S X = N v_i ... for X = A / s
+        reduced, scale, _ = flint.fmpz_mat([points[j] for j in basis] + [c for c, _ in columns]).transpose().rref(True)
+        rows = reduced.tolist()
+        if not all(rows[i][i] for i in range(n)):  # a column of V_S without a pivot
+            raise CertificateError(f"basis {tuple(basis)} is singular")
+        scale = abs(int(scale))
+        norms[group] = [(int(sum(abs(row[n + k]) for row in rows)), scale * d)
+                        for k, (_, d) in enumerate(columns)][::-1]
     best = (0, 1)  # the largest sum |c|, as numerator and denominator
     for e, i, group in order:
         total, bound = norms[group].pop()

@@ -21,7 +21,7 @@ import sympy
 from ..algebra import sparse
 from ..outcome import Outcome, decide_text, prose, require, show
 from ..transcription import Claim, SchemeEntry, TranscriptionError, expression
-from . import kind
+from . import kind, verified_once
 
 VARIABLES = ["alpha1", "alpha2", "alpha3", "M2", "M4", "T2", "T4", "A5", "A4", "A3", "A2", "A1", "A0"]
 G = {n: sympy.Symbol(n) for n in VARIABLES}
@@ -146,7 +146,11 @@ def in_radical(polys: list[sympy.Expr], p: sympy.Expr) -> bool:
     return False
 
 
-def verify(certificate: dict) -> tuple[str, int, list[sympy.Expr]]:
+@verified_once
+def verify(scheme: None, certificate: dict) -> tuple[str, int, list[sympy.Expr]]:
+    """The certificate's case, degree and Leibniz system, every listed derivative, Groebner basis
+    and condition on ``a`` re-derived and compared (once per certificate content and process: the
+    claims about one system share it; the system returned is shared, never mutated)."""
     case, degree = str(certificate["case"]), int(certificate["degree"])
     require(certificate.get("arity") == 2, "arity differs (Theorems 1 and 2: binary schemes)")
     require(certificate["variables"] == VARIABLES, "variables differ")
@@ -185,7 +189,7 @@ def polynomial(text: str, case: str, where: str) -> sympy.Expr:
 
 @kind("proof")
 def compare(claim: Claim, scheme: SchemeEntry | None, certificate: dict) -> Outcome:
-    case, degree, equations = verify(certificate)
+    case, degree, equations = verify(scheme, certificate)
     require(case == str(claim.options.get("case")) and degree == int(claim.options.get("degree")),
             "case or degree differs from the claim")
     mode = str(claim.options.get("mode"))
