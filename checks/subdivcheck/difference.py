@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import json
 from dataclasses import dataclass, field
+from functools import lru_cache
 from math import comb
 
 import flint
@@ -197,8 +198,14 @@ def not_stable(p: flint.fmpq_poly) -> bool:
 def outside_count(p: flint.fmpq_poly, max_prec: int = 4096) -> int | None:
     """Roots (with multiplicity) of modulus ``> 1``, from rigorous enclosures; ``None`` if a root
     cannot be separated from the unit circle (it may lie on it)."""
-    denominator = p.denom()
-    integer = flint.fmpz_poly([int(c * denominator) for c in p.coeffs()])
+    return _outside_count(tuple(int(c) for c in p.numer().coeffs()), max_prec)
+
+
+@lru_cache(maxsize=4096)
+def _outside_count(coefficients: tuple[int, ...], max_prec: int) -> int | None:
+    """``outside_count`` of the integer polynomial with these coefficients (once per process: the
+    refuting cells of a row's slices meet the same characteristic polynomials again)."""
+    integer = flint.fmpz_poly(list(coefficients))
     saved, prec = flint.ctx.prec, 64
     try:
         while prec <= max_prec:
