@@ -170,6 +170,12 @@ def check_groups(claims: list[Claim]) -> list[list[Claim]]:
     return sorted(members.values(), key=len, reverse=True)
 
 
+def certificate_bytes(group: list[Claim], proofs: Path) -> int:
+    """The size of a group's certificates, the measure of its checking time by which the groups of
+    every paper are handed to the workers, the largest first (so that the workers finish together)."""
+    return sum(path.stat().st_size for path in (certificate_path(proofs, c.id) for c in group) if path.is_file())
+
+
 def run(papers: Path, proofs: Path, only: set[str] | None = None, jobs: int = 1,
         show_progress: bool = False) -> dict:
     """Check every claim (or those in ``only``), in ``jobs`` processes; the result is sorted by id,
@@ -188,9 +194,11 @@ def run(papers: Path, proofs: Path, only: set[str] | None = None, jobs: int = 1,
     if jobs > 1 and len(tasks) > 1:
         # workers re-read the transcriptions: sympy polynomials do not survive pickling intact
         chosen = {id(c) for _, c in tasks}
+        work = sorted(((t, group) for t in transcriptions
+                       for group in check_groups([c for c in t.claims if id(c) in chosen])),
+                      key=lambda item: -certificate_bytes(item[1], proofs))
         with ProcessPoolExecutor(max_workers=jobs) as pool:
-            futures = [pool.submit(_check_in_worker, str(t.path), [c.id for c in group], proofs)
-                       for t in transcriptions for group in check_groups([c for c in t.claims if id(c) in chosen])]
+            futures = [pool.submit(_check_in_worker, str(t.path), [c.id for c in group], proofs) for t, group in work]
             try:
                 for future in as_completed(futures):
                     for entry in future.result():
