@@ -49,11 +49,21 @@ def decide_at(charpolys: list[sympy.Poly], t: sympy.Symbol, value: sympy.Rationa
 
 
 def crossing_polys(f: sympy.Poly, radius: sympy.Rational, t: sympy.Symbol) -> list[sympy.Poly]:
-    n = f.degree(X)
-    star = sympy.expand(X**n * f.as_expr().subs(X, radius**2 / X))
-    circle = sympy.resultant(f.as_expr(), star, X)
-    return [sympy.Poly(sympy.expand(e), t, domain=sympy.QQ)
-            for e in (f.as_expr().subs(X, radius), f.as_expr().subs(X, -radius), circle)]
+    """``f(r)``, ``f(-r)`` and ``Res_x(f, x^n f(r^2/x))`` (``n = deg_x f``) in ``QQ[t]``, in python-flint:
+    ``f = sum c_ij x^i t^j`` gives ``x^n f(r^2/x) = sum c_ij r^(2i) x^(n-i) t^j``."""
+    n, r = f.degree(X), exact.fq(radius)
+    ring = flint.fmpq_mpoly_ctx.get(("x", "t"))
+    terms = {(i, j): exact.fq(c) for (i, j), c in sympy.Poly(f, X, t).terms()}
+    flint_f = ring.from_dict(terms)
+    star = ring.from_dict({(n - i, j): c * r ** (2 * i) for (i, j), c in terms.items()})
+    circle = flint_f.resultant(star, "x")
+    at_plus, at_minus = ({j: 0 for _, j in terms} for _ in range(2))
+    for (i, j), c in terms.items():
+        at_plus[j] += c * r ** i
+        at_minus[j] += c * (-r) ** i
+    return [sympy.Poly.from_dict({(j,): sympy.Rational(int(c.p), int(c.q)) for j, c in e.items() if c != 0} or {(0,): 0},
+                                 t, domain=sympy.QQ)
+            for e in (at_plus, at_minus, {j: c for (_, j), c in circle.to_dict().items()})]
 
 
 @verified_once
