@@ -10,8 +10,9 @@ from __future__ import annotations
 
 from dataclasses import replace
 from functools import lru_cache
-from math import comb
+from math import comb, factorial, prod
 
+import flint
 import sympy
 
 from .. import exact
@@ -40,13 +41,13 @@ def _family_derivatives(factor, shift, base, index: str, count: int) -> tuple:
     ``(1 + b1 h)^j = sum binom(j, n) b1^n h^n``; otherwise by symbolic differentiation."""
     j, h = sympy.Symbol(index), sympy.Symbol("h")
     linear = sympy.Poly(sympy.expand(base.subs(Z, 1 + h)), h)
-    if linear.degree() <= 1 and linear.coeff_monomial(1) == 1:
-        b1 = linear.coeff_monomial(h)
-        binom = lambda top, n: sympy.expand(sympy.prod([top - i for i in range(n)]) / sympy.factorial(n))  # noqa: E731
-        first = [binom(shift * j, n) for n in range(count)]
-        second = [binom(j, n) * b1**n for n in range(count)]
-        return tuple(sympy.expand(factor * sympy.factorial(n) * sum(first[k] * second[n - k] for k in range(n + 1)))
-                     for n in range(count))
+    if linear.degree() <= 1 and linear.coeff_monomial(1) == 1 and not (factor * shift).free_symbols:
+        b1, one = exact.fq(linear.coeff_monomial(h)), flint.fmpq_poly([1])
+        binom = lambda top, n: prod((top - i for i in range(n)), start=one) / factorial(n)  # noqa: E731  (in QQ[j])
+        first = [binom(flint.fmpq_poly([0, exact.fq(shift)]), n) for n in range(count)]
+        second = [binom(flint.fmpq_poly([0, 1]), n) * b1**n for n in range(count)]
+        return tuple(exact.sympy_poly_expr(exact.fq(factor) * factorial(n) * sum(
+            (first[k] * second[n - k] for k in range(n + 1)), flint.fmpq_poly()), j) for n in range(count))
     core = factor * Z**(shift * j) * base**j
     return tuple(sympy.expand(sympy.simplify(sympy.diff(core, Z, n).subs(Z, 1))) for n in range(count))
 
