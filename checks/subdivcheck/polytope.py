@@ -68,11 +68,10 @@ def verify_polytope_norm(matrices: Sequence[Sequence[flint.fmpq_mat]], vertices:
         _require(len(basis) == n and all(0 <= j < m for j in basis), f"basis {tuple(basis)} is malformed")
         # fraction-free reduced row echelon form of [V_S | N v_i ...]: [s I | A] with V_S X = N v_i ... for X = A / s
         reduced, scale, _ = flint.fmpz_mat([points[j] for j in basis] + [c for c, _ in columns]).transpose().rref(True)
-        rows = reduced.tolist()
-        if not all(rows[i][i] for i in range(n)):  # a column of V_S without a pivot
+        if not all(reduced[i, i] for i in range(n)):  # a column of V_S without a pivot
             raise CertificateError(f"basis {tuple(basis)} is singular")
         scale = abs(int(scale))
-        norms[group] = [(int(sum(abs(row[n + k]) for row in rows)), scale * d)
+        norms[group] = [(int(sum(abs(reduced[r, n + k]) for r in range(n))), scale * d)
                         for k, (_, d) in enumerate(columns)][::-1]
     best = (0, 1)  # the largest sum |c|, as numerator and denominator
     for e, i, group in order:
