@@ -18,8 +18,16 @@ or has a ``support``. On each cell (sub-interval from the previous end to ``end`
   ``s x > 0``;
 - ``T_path(t)`` is enclosed by its exact Taylor expansion about the cell's middle (``C_0 +- sum_k
   |C_k| r^k``), so the vertex balls do not wrap along a path;
-- for every support image, the ball solution of ``V_S lambda = T_e v_i / mu`` (an enclosure of the
-  solution for every point matrix in the balls, so for each true ``t``) has ``sum |lambda| <= 1``.
+- for every support image, ``lambda(t)`` solving ``V_S(t) lambda = y(t) = T_e v_i / mu`` has ``sum |lambda|
+  <= 1``, by the mean value theorem about the cell's middle ``m`` (half-width ``r``): ``|lambda_j(t)| <=
+  |lambda_j(m)| + r |lambda_j'|``, with ``lambda(m)`` the ball solve at the point ``m`` (eigenpair
+  tightened by Krawczyk steps) and ``lambda' = V_S^-1 (y' - V_S' lambda)`` the ball solve on the cell
+  (``V_S``, ``y`` and ``lambda`` themselves enclosed on it: the solve encloses the solution for every
+  point matrix in the balls, so for each true ``t``, and shows ``V_S`` invertible there). The vertex
+  derivatives are ``v' = (T_path' r + T_path r') / mu^|path| - |path| (x' / (L x)) v`` with the
+  eigenpair's derivative ``z' = -J_F^-1 T_w' v``. The first order keeps the correlation between the
+  vertices that independent balls lose: cells are orders of magnitude wider than with the ball
+  solution on the whole cell.
 
 Then ``T_e P(t) subset mu(t) P(t)`` and ``JSR(t) <= mu(t)`` on the cover of ``[c, b]``. ``mu < 1`` on
 ``[c, b)``: ``x(t) = s`` only at roots of ``chi(s; t) = det(s I - T_w(t))`` (the refutation's verified
@@ -80,15 +88,29 @@ class Taylor:
             result = result + flint.arb_mat(c) * _pm(self.r ** k)
         return result
 
+    def slope(self, path: tuple[int, ...]) -> flint.arb_mat:
+        """``d T_path / dt`` on the cell: ``sum_k k C_k [-r^(k-1), r^(k-1)]``."""
+        coefficients = self.expansion(path)
+        result = flint.arb_mat(self.n, self.n)
+        for k, c in enumerate(coefficients[1:], 1):
+            result = result + flint.arb_mat(c * k) * (_pm(self.r ** (k - 1)) if k > 1 else flint.arb(1))
+        return result
+
+
+def _jacobian(product: flint.arb_mat, column: int, z: list[flint.arb]) -> flint.arb_mat:
+    """``dF/dz`` for ``F(z) = T_w v - x v`` (``x = z_column``, ``v`` = ``z`` with that component 1)."""
+    n = product.nrows()
+    v = [flint.arb(1) if k == column else z[k] for k in range(n)]
+    return flint.arb_mat(n, n, [-v[r] if k == column else product[r, k] - (z[column] if r == k else 0)
+                                for r in range(n) for k in range(n)])
+
 
 def krawczyk(product: flint.arb_mat, column: int, centre: list[flint.fmpq], radius: flint.fmpq) -> list | None:
     """The enclosure ``K`` of the unique eigenpair in ``Z`` (module docstring), or ``None``."""
     n = product.nrows()
 
     def jacobian(z: list[flint.arb]) -> flint.arb_mat:
-        v = [flint.arb(1) if k == column else z[k] for k in range(n)]
-        return flint.arb_mat(n, n, [-v[r] if k == column else product[r, k] - (z[column] if r == k else 0)
-                                    for r in range(n) for k in range(n)])
+        return _jacobian(product, column, z)
 
     mid = [flint.arb(c) for c in centre]
     v = flint.arb_mat(n, 1, [flint.arb(1) if k == column else mid[k] for k in range(n)])
@@ -229,10 +251,25 @@ def _exact(x: flint.arb) -> tuple[int, int]:
     return (int(m) * 2 ** int(e), 1) if int(e) >= 0 else (int(m), 2 ** -int(e))
 
 
+def _refined(product: flint.arb_mat, column: int, enclosure: list[flint.arb]) -> list[flint.arb]:
+    """A verified enclosure of the unique eigenpair tightened by Krawczyk steps: the box ``mid +- 2 rad``
+    contains the enclosure, hence the eigenpair, so an inclusion there encloses the same one."""
+    for _ in range(2):
+        centre = [flint.fmpq(*_exact(x.mid())) for x in enclosure]
+        radius = 2 * max(flint.fmpq(*_exact(x.rad())) for x in enclosure) + flint.fmpq(1, 2**200)
+        tighter = krawczyk(product, column, centre, radius)
+        if tighter is None:
+            break
+        enclosure = tighter
+    return enclosure
+
+
 def _verify_cell(d, cell: dict, start: flint.fmpq, end: flint.fmpq, word: tuple[int, ...], sign: int, column: int,
                  unit: flint.fmpq, vertices: list, supports: list, where: str, point: bool = False) -> flint.arb:
     """The checks of one cell (module docstring; ``point``: a single parameter value, no ``s x < 1``);
-    returns the ball of ``x``."""
+    returns the ball of ``x``. First order: ``lambda(t) = lambda(m) + (t - m) lambda'(xi)`` with
+    ``lambda(m)`` solved at the middle ``m`` and ``lambda' = V_S^-1 (y' - V_S' lambda)`` (from
+    ``V_S lambda = y``) enclosed on the cell, so ``sum_j |lambda_j(m)| + r |lambda_j'| <= 1``."""
     n, cycle = d.size, tuple(reversed(word))
     try:
         centre, radius = [fq(x) for x in cell["centre"]], fq(cell["radius"])
@@ -242,23 +279,74 @@ def _verify_cell(d, cell: dict, start: flint.fmpq, end: flint.fmpq, word: tuple[
     first = krawczyk(Taylor(d, start, flint.fmpq(0)).ball(cycle), column, centre, radius)
     _require(first is not None, f"{where}: the eigenpair is not enclosed at the start (Krawczyk)")
     _require(point or sign * first[column] < 1, f"{where}: s x < 1 at the start is not shown")
-    taylor = Taylor(d, (start + end) / 2, abs(end - start) / 2)
-    z = krawczyk(taylor.ball(cycle), column, centre, radius)
+    half = abs(end - start) / 2
+    taylor = Taylor(d, (start + end) / 2, half)
+    product = taylor.ball(cycle)
+    z = krawczyk(product, column, centre, radius)
     _require(z is not None and sign * z[column] > 0, f"{where}: the eigenpair is not enclosed (Krawczyk)")
-    mu = (sign * z[column]) ** (flint.arb(1) / len(word))
-    r0 = [flint.arb(1) if k == column else z[k] for k in range(n)]
-    roots = [r0, r0[::-1]] + [[flint.arb(unit) if j == i else flint.arb(0) for j in range(n)] for i in range(n)]
-
-    def value(root: int, path: tuple[int, ...]) -> flint.arb_mat:
-        return taylor.ball(path) * flint.arb_mat(n, 1, roots[root]) / mu ** len(path)
-
-    columns = [value(r, p) for r, p in vertices]
-    for e, i, support in supports:
-        basis = flint.arb_mat(n, n, [columns[j][r, 0] for r in range(n) for j in support])
-        try:
-            coefficients = basis.solve(value(vertices[i][0], vertices[i][1] + (e,)), algorithm="precond")
+    middle = flint.arb_mat(taylor.expansion(cycle)[0])
+    enclosure = krawczyk(middle, column, centre, radius)  # inside Z, as z is
+    _require(enclosure is not None, f"{where}: the eigenpair is not enclosed at the middle (Krawczyk)")
+    at_middle = _refined(middle, column, enclosure)
+    vertex_at_middle = _Vertices(taylor, lambda path: flint.arb_mat(taylor.expansion(path)[0]), at_middle,
+                                 column, len(word), sign, unit, None)
+    if point:
+        on_cell = vertex_at_middle
+    else:
+        v = flint.arb_mat(n, 1, [flint.arb(1) if k == column else z[k] for k in range(n)])
+        try:  # the eigenpair's derivative: J_F z' = -T_w' v
+            slope = _jacobian(product, column, z).solve(-(taylor.slope(cycle) * v), algorithm="precond")
         except ZeroDivisionError:
-            raise CertificateError(f"{where}: T_{e} v_{i}: the support matrix is not shown invertible") from None
-        total = sum((abs(coefficients[r, 0]) for r in range(n)), flint.arb(0))
-        _require(total <= 1, f"{where}: T_{e} v_{i}: sum |lambda| <= 1 is not shown ({total})")
+            raise CertificateError(f"{where}: the eigenpair's derivative is not enclosed") from None
+        on_cell = _Vertices(taylor, taylor.ball, z, column, len(word), sign, unit, [slope[k, 0] for k in range(n)])
+    for e, i, support in supports:
+        label = f"{where}: T_{e} v_{i}"
+        image = vertices[i][0], vertices[i][1] + (e,)
+        try:
+            at = vertex_at_middle.matrix(vertices, support).solve(vertex_at_middle.value(*image), algorithm="precond")
+            total = sum((abs(at[r, 0]) for r in range(n)), flint.arb(0))
+            if not point:
+                basis, derivative = on_cell.matrix(vertices, support), on_cell.matrix(vertices, support, True)
+                lam = basis.solve(on_cell.value(*image), algorithm="precond")
+                slope = basis.solve(on_cell.slope(*image) - derivative * lam, algorithm="precond")
+                total = total + sum((abs(slope[r, 0]) for r in range(n)), flint.arb(0)) * half
+        except ZeroDivisionError:
+            raise CertificateError(f"{label}: the support matrix is not shown invertible") from None
+        _require(total <= 1, f"{label}: sum |lambda| <= 1 is not shown ({total})")
     return z[column]
+
+
+class _Vertices:
+    """The vertices ``v = T_path r / mu^|path|`` and their derivatives ``v' = (T_path' r + T_path r') /
+    mu^|path| - |path| (x' / (L x)) v`` from an enclosure ``z`` of the eigenpair (and ``z'``)."""
+
+    def __init__(self, taylor: Taylor, ball, z: list[flint.arb], column: int, length: int, sign: int,
+                 unit: flint.fmpq, slope: list[flint.arb] | None):
+        n = len(z)
+        self.taylor, self.ball, self.n = taylor, ball, n
+        self.mu = (sign * z[column]) ** (flint.arb(1) / length)
+        r0 = [flint.arb(1) if k == column else z[k] for k in range(n)]
+        self.roots = [r0, r0[::-1]] + [[flint.arb(unit) if j == i else flint.arb(0) for j in range(n)]
+                                       for i in range(n)]
+        if slope is not None:
+            d0 = [flint.arb(0) if k == column else slope[k] for k in range(n)]
+            self.slopes = [d0, d0[::-1]] + [[flint.arb(0)] * n for _ in range(n)]
+            self.growth = slope[column] / (z[column] * length)  # mu' / mu
+        self.memo: dict[tuple, flint.arb_mat] = {}
+
+    def value(self, root: int, path: tuple[int, ...]) -> flint.arb_mat:
+        if (root, path) not in self.memo:
+            self.memo[root, path] = self.ball(path) * flint.arb_mat(self.n, 1, self.roots[root]) / self.mu ** len(path)
+        return self.memo[root, path]
+
+    def slope(self, root: int, path: tuple[int, ...]) -> flint.arb_mat:
+        if (root, path, "slope") not in self.memo:
+            n = self.n
+            moved = (self.taylor.slope(path) * flint.arb_mat(n, 1, self.roots[root])
+                     + self.ball(path) * flint.arb_mat(n, 1, self.slopes[root])) / self.mu ** len(path)
+            self.memo[root, path, "slope"] = moved - self.value(root, path) * (self.growth * len(path))
+        return self.memo[root, path, "slope"]
+
+    def matrix(self, vertices: list, support: list[int], slope: bool = False) -> flint.arb_mat:
+        columns = [(self.slope if slope else self.value)(*vertices[j]) for j in support]
+        return flint.arb_mat(self.n, self.n, [columns[j][r, 0] for r in range(self.n) for j in range(self.n)])

@@ -173,6 +173,13 @@ def _flip_factor(s: dict) -> None:
     s["edges"][e][i]["factor"] *= -1
 
 
+def _merge_first_cells(s: dict) -> None:
+    """The first two cells as one, with the second's eigenpair box: twice as wide (and about the true
+    eigenpair throughout), the first-order term of some combination no longer fits in its margin."""
+    first, second = s["cells"][:2]
+    s["cells"][:2] = [dict(second, radius=str(8 * Fraction(second["radius"])))]
+
+
 PERTURBATIONS = {  # name -> (side, change, the check that must catch it)
     "the centre of a cell": ("hi", lambda s: s["cells"][0]["centre"].__setitem__(0, "1/3"),
                              "cell 0: the eigenpair is not enclosed at the start (Krawczyk)"),
@@ -180,7 +187,8 @@ PERTURBATIONS = {  # name -> (side, change, the check that must catch it)
         Fraction(s["cells"][-1]["end"]) + Fraction(1, 2**50)))), "s x < 1 at the start is not shown"),
     "a radius": ("lo", lambda s: s["cells"][-1].__setitem__("radius", "1/1180591620717411303424"),
                  "the eigenpair is not enclosed"),
-    "the last cell dropped": ("hi", lambda s: s["cells"].pop(), "the cells do not reach b"),
+    "the last cell dropped": ("lo", lambda s: s["cells"].pop(), "the cells do not reach b"),
+    "two cells merged": ("lo", _merge_first_cells, "sum |lambda| <= 1 is not shown"),
     "a support": ("hi", _unit_support, "sum |lambda| <= 1 is not shown"),
     "a definitional factor": ("lo", _flip_factor, "the image is not the stated vertex by definition"),
     "a vertex path": ("lo", lambda s: s["vertices"][-1].__setitem__(1, s["vertices"][-1][1] + "1"),
@@ -199,3 +207,28 @@ PERTURBATIONS = {  # name -> (side, change, the check that must catch it)
 def test_corrupt_perturbation_is_rejected(workspace, capsys, name):
     side, change, check = PERTURBATIONS[name]
     workspace.reject(C + "thm4.2", lambda d: change(_perturbation(d, side)), check, capsys)
+
+
+# First-order cells (mean value form of the combination coefficients): ends that need thousands of
+# whole-cell ball solves close with a few cells. Pinned fact (the paper, Theorem 4 item 1, as
+# transcribed): the six-point scheme's C^0 range ends at (-1 + 3 sqrt 2)/16, the root of
+# 256 theta^2 + 32 theta - 17, where the criterion's eigenvalue reaches 1.
+
+
+def test_six_point_c0_upper_end_is_closed(workspace):
+    assert workspace.check(C + "thm4.1") == 0
+    truth = workspace.verdicts()[C + "thm4.1"]["truth"]
+    top = max(truth["holds"], key=lambda piece: float(piece["hi"]["decimal"]))["hi"]
+    assert top["exact"].startswith("the root of 256*theta^2 + 32*theta - 17 in ") and not top["closed"]
+    assert all(float(piece["hi"]["decimal"]) < -0.18 for piece in truth["undecided"])  # only near -3/16
+
+
+def test_six_point_c3_lower_end_is_closed(workspace):
+    """The C^3 set's lowest piece starts where a refuted cell ends: nothing undecided between."""
+    assert workspace.check(C + "thm4.4") == 0
+    truth = workspace.verdicts()[C + "thm4.4"]["truth"]
+    bottom = min(truth["holds"], key=lambda piece: float(piece["lo"]["decimal"]))["lo"]
+    assert bottom["exact"].startswith("the root of ") and not bottom["closed"]
+    assert any(piece["hi"]["exact"] == bottom["exact"] and piece["hi"]["closed"] for piece in truth["fails"])
+    assert all(float(piece["hi"]["decimal"]) <= float(bottom["decimal"]) or float(piece["lo"]["decimal"])
+               > float(bottom["decimal"]) for piece in truth["undecided"])

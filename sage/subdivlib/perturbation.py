@@ -14,8 +14,10 @@ needs no check; every other image is a combination on a support ``S`` of ``n`` v
 On each sub-interval of a cover of ``[c, b]`` (``t`` one real ball), the eigenpair is enclosed by a
 Krawczyk test (for every ``t`` exactly one eigenpair in the box, so ``x(t)`` and ``r_0(t)`` are
 continuous), ``T_path(t)`` by its exact Taylor expansion about the middle (no wrapping along a
-path), and the ball solution ``lambda`` of ``V_S lambda = T_e v / mu`` (an enclosure of the solution
-for every point matrix in the balls, so for the true ``t``) has ``sum |lambda| <= 1``. Then
+path), and ``lambda(t)`` solving ``V_S lambda = y = T_e v / mu`` has ``sum |lambda| <= 1`` to first order:
+``|lambda_j(t)| <= |lambda_j(m)| + r |lambda_j'|`` about the middle ``m`` (half-width ``r``), ``lambda(m)``
+a ball solve at the point, ``lambda' = V_S^-1 (y' - V_S' lambda)`` a ball solve on the cell (enclosures
+of the solution for every point matrix in the balls, so for the true ``t``). Then
 ``T_e P(t) subset mu(t) P(t)`` with ``P(t) = absconv(v_i(t))`` (full-dimensional: the support
 matrices are invertible), so ``JSR(t) <= mu(t)``. ``mu < 1`` on ``[c, b)``: ``x(t) = s`` only where
 ``chi(s; t) = det(s I - T_w(t)) = 0``, not on ``[c, b)`` (the refutation's cell next to ``b``), and
@@ -104,6 +106,17 @@ class Balls:
                 radius = sum((abs(c[i, j]) * self.r ** k for k, c in enumerate(coefficients) if k), flint.fmpq(0))
                 entries.append(flint.arb(coefficients[0][i, j]) + _pm(radius))
         return flint.arb_mat(n, n, entries)
+
+    def middle(self, path: tuple[int, ...]) -> flint.arb_mat:
+        """``T_path(m)`` exactly."""
+        return flint.arb_mat(self.expansion(path)[0])
+
+    def slope(self, path: tuple[int, ...]) -> flint.arb_mat:
+        """``d T_path / dt`` on ``|t - m| <= r``: ``sum_k k C_k [-r^(k-1), r^(k-1)]``."""
+        result = flint.arb_mat(self.n, self.n)
+        for k, c in enumerate(self.expansion(path)[1:], 1):
+            result = result + flint.arb_mat(c * k) * (_pm(self.r ** (k - 1)) if k > 1 else flint.arb(1))
+        return result
 
 
 def _binomial(k: int, j: int) -> int:
@@ -196,6 +209,14 @@ def _identity(n: int) -> flint.arb_mat:
     return flint.arb_mat(n, n, [int(i == j) for i in range(n) for j in range(n)])
 
 
+def _jacobian(product: flint.arb_mat, column: int, z: list[flint.arb]) -> flint.arb_mat:
+    """``dF/dz`` for ``F(z) = T_w v - x v`` (``x = z_column``, ``v`` = ``z`` with that component 1)."""
+    n = product.nrows()
+    v = [flint.arb(1) if k == column else z[k] for k in range(n)]
+    return flint.arb_mat(n, n, [(-v[r] if k == column else product[r, k] - (z[column] if r == k else 0))
+                                for r in range(n) for k in range(n)])
+
+
 def krawczyk(product: flint.arb_mat, column: int, centre: list[flint.fmpq],
              radius: flint.fmpq) -> list[flint.arb] | None:
     """The eigenpair of ``T_w`` (``product``, a ball over ``t``) as ``z``: ``z_k = v_k`` (``k != column``),
@@ -204,60 +225,122 @@ def krawczyk(product: flint.arb_mat, column: int, centre: list[flint.fmpq],
     ``Z``, then for every ``t`` of the ball ``Z`` holds exactly one zero of ``F`` (Krawczyk), and it lies
     in ``K`` (returned; ``None``: not shown)."""
     n = product.nrows()
-
-    def jacobian(z: list[flint.arb]) -> flint.arb_mat:
-        x = z[column]
-        v = [flint.arb(1) if k == column else z[k] for k in range(n)]
-        return flint.arb_mat(n, n, [(-v[r] if k == column else product[r, k] - (x if r == k else 0))
-                                    for r in range(n) for k in range(n)])
-
     mid = [flint.arb(c) for c in centre]
     v = flint.arb_mat(n, 1, [flint.arb(1) if k == column else mid[k] for k in range(n)])
     residual = product * v - v * mid[column]
     try:
-        inverse = jacobian([flint.arb(c) for c in centre]).inv().mid()
+        inverse = _jacobian(product, column, mid).inv().mid()
     except ZeroDivisionError:
         return None
     box = [c + _pm(radius) for c in mid]
     offset = flint.arb_mat(n, 1, [_pm(radius) for _ in range(n)])
-    k = flint.arb_mat(n, 1, mid) - inverse * residual + (_identity(n) - inverse * jacobian(box)) * offset
+    k = flint.arb_mat(n, 1, mid) - inverse * residual + (_identity(n) - inverse * _jacobian(product, column, box)) * offset
     inside = all(abs(k[r, 0] - mid[r]) < flint.arb(radius) for r in range(n))
     return [k[r, 0] for r in range(n)] if inside else None
+
+
+def _exact(x: flint.arb) -> flint.fmpq:
+    """The exact value of a ball of radius 0 (a dyadic rational)."""
+    m, e = x.mid().man_exp()
+    return flint.fmpq(int(m) * 2 ** int(e)) if int(e) >= 0 else flint.fmpq(int(m), 2 ** -int(e))
+
+
+def _refined(product: flint.arb_mat, column: int, enclosure: list[flint.arb]) -> list[flint.arb]:
+    """A verified enclosure of the unique eigenpair tightened by Krawczyk steps: the box ``mid +- 2 rad``
+    contains the enclosure, hence the eigenpair, so an inclusion there encloses the same one."""
+    for _ in range(2):
+        centre = [_exact(x.mid()) for x in enclosure]
+        radius = 2 * max(_exact(x.rad()) for x in enclosure) + flint.fmpq(1, 2**200)
+        tighter = krawczyk(product, column, centre, radius)
+        if tighter is None:
+            break
+        enclosure = tighter
+    return enclosure
+
+
+class Vertices:
+    """The vertices ``v = T_path r / mu^|path|`` and their derivatives ``v' = (T_path' r + T_path r') /
+    mu^|path| - |path| (x' / (L x)) v`` from an enclosure ``z`` of the eigenpair (and ``z'``)."""
+
+    def __init__(self, ball: Any, slope: Any, z: list[flint.arb], segment: Perturbation,
+                 z_slope: list[flint.arb] | None):
+        n, column, length = len(z), segment.column, len(segment.word)
+        self.ball, self.matrix_slope, self.n = ball, slope, n
+        self.mu = (segment.sign * z[column]) ** (flint.arb(1) / length)
+        r0 = [flint.arb(1) if k == column else z[k] for k in range(n)]
+        self.roots = [r0, r0[::-1]] + [[flint.arb(fq(UNIT)) if j == i else flint.arb(0) for j in range(n)]
+                                       for i in range(n)]
+        if z_slope is not None:
+            d0 = [flint.arb(0) if k == column else z_slope[k] for k in range(n)]
+            self.slopes = [d0, d0[::-1]] + [[flint.arb(0)] * n for _ in range(n)]
+            self.growth = z_slope[column] / (z[column] * length)  # mu' / mu
+        self.memo: dict[tuple, flint.arb_mat] = {}
+
+    def value(self, root: int, path: tuple[int, ...]) -> flint.arb_mat:
+        if (root, path) not in self.memo:
+            self.memo[root, path] = self.ball(path) * flint.arb_mat(self.n, 1, self.roots[root]) / self.mu ** len(path)
+        return self.memo[root, path]
+
+    def slope(self, root: int, path: tuple[int, ...]) -> flint.arb_mat:
+        if (root, path, "slope") not in self.memo:
+            n = self.n
+            moved = (self.matrix_slope(path) * flint.arb_mat(n, 1, self.roots[root])
+                     + self.ball(path) * flint.arb_mat(n, 1, self.slopes[root])) / self.mu ** len(path)
+            self.memo[root, path, "slope"] = moved - self.value(root, path) * (self.growth * len(path))
+        return self.memo[root, path, "slope"]
+
+    def matrix(self, vertices: list, support: list[int], slope: bool = False) -> flint.arb_mat:
+        columns = [(self.slope if slope else self.value)(*vertices[j]) for j in support]
+        return flint.arb_mat(self.n, self.n, [columns[j][r, 0] for r in range(self.n) for j in range(self.n)])
 
 
 def cell_holds(balls: Balls, segment: Perturbation, start: Any, end: Any, centre: list[Any], radius: Any,
                point: bool = False) -> bool:
     """The checks of the module docstring on the sub-interval from ``start`` (towards ``c``) to ``end``
-    (towards ``b``) (the prover's copy; the checker has its own)."""
-    n, cycle = balls.n, tuple(reversed(segment.word))
+    (towards ``b``) (the prover's copy; the checker has its own). First order: ``lambda(t) = lambda(m) +
+    (t - m) lambda'(xi)``, ``lambda(m)`` solved at the middle ``m``, ``lambda' = V_S^-1 (y' - V_S' lambda)``
+    (from ``V_S lambda = y``) enclosed on the cell: ``sum_j |lambda_j(m)| + r |lambda_j'| <= 1``."""
+    n, cycle, column = balls.n, tuple(reversed(segment.word)), segment.column
     centre, radius = [fq(c) for c in centre], fq(radius)
     balls.centre(fq(start), flint.fmpq(0))  # at the start: s x(start) < 1
-    first = krawczyk(balls.ball(cycle), segment.column, centre, radius)
-    if first is None or not (point or segment.sign * first[segment.column] < 1):
+    first = krawczyk(balls.ball(cycle), column, centre, radius)
+    if first is None or not (point or segment.sign * first[column] < 1):
         return False
-    balls.centre((fq(start) + fq(end)) / 2, abs(fq(end) - fq(start)) / 2)
-    z = krawczyk(balls.ball(cycle), segment.column, centre, radius)
-    if z is None or not segment.sign * z[segment.column] > 0:
+    half = abs(fq(end) - fq(start)) / 2
+    balls.centre((fq(start) + fq(end)) / 2, half)
+    product = balls.ball(cycle)
+    z = krawczyk(product, column, centre, radius)
+    if z is None or not segment.sign * z[column] > 0:
         return False
-    mu = (segment.sign * z[segment.column]) ** (flint.arb(1) / len(segment.word))
-    r0 = [flint.arb(1) if k == segment.column else z[k] for k in range(n)]
-    roots = [r0, r0[::-1]] + [[flint.arb(fq(UNIT)) if j == i else flint.arb(0) for j in range(n)] for i in range(n)]
-
-    def value(root: int, path: tuple[int, ...]) -> flint.arb_mat:
-        return balls.ball(path) * flint.arb_mat(n, 1, roots[root]) / mu ** len(path)
-
-    columns = [value(r, p) for r, p in segment.vertices]
+    middle = balls.middle(cycle)
+    enclosure = krawczyk(middle, column, centre, radius)  # inside Z, as z is
+    if enclosure is None:
+        return False
+    at_middle = Vertices(balls.middle, None, _refined(middle, column, enclosure), segment, None)
+    if not point:
+        v = flint.arb_mat(n, 1, [flint.arb(1) if k == column else z[k] for k in range(n)])
+        try:  # the eigenpair's derivative: J_F z' = -T_w' v
+            z_slope = _jacobian(product, column, z).solve(-(balls.slope(cycle) * v), algorithm="precond")
+        except ZeroDivisionError:
+            return False
+        on_cell = Vertices(balls.ball, balls.slope, z, segment, [z_slope[k, 0] for k in range(n)])
     for e, per_e in enumerate(segment.edges):
-        for i, (kind, data) in enumerate(per_e):
+        for i, (kind, support) in enumerate(per_e):
             if kind != "support":
                 continue
-            basis = flint.arb_mat(n, n, [columns[j][r, 0] for r in range(n) for j in data])
-            root, path = segment.vertices[i]
+            image = segment.vertices[i][0], segment.vertices[i][1] + (e,)
             try:
-                coefficients = basis.solve(value(root, path + (e,)), algorithm="precond")
+                at = at_middle.matrix(segment.vertices, support).solve(at_middle.value(*image), algorithm="precond")
+                total = sum((abs(at[r, 0]) for r in range(n)), flint.arb(0))
+                if not point:
+                    basis = on_cell.matrix(segment.vertices, support)
+                    lam = basis.solve(on_cell.value(*image), algorithm="precond")
+                    slope = basis.solve(on_cell.slope(*image) - on_cell.matrix(segment.vertices, support, True) * lam,
+                                        algorithm="precond")
+                    total = total + sum((abs(slope[r, 0]) for r in range(n)), flint.arb(0)) * half
             except ZeroDivisionError:
                 return False
-            if not sum((abs(coefficients[r, 0]) for r in range(n)), flint.arb(0)) <= 1:
+            if not total <= 1:
                 return False
     return True
 
