@@ -39,7 +39,7 @@ from .transition import DifferenceScheme
 THRESHOLD = 1e-2  # an image whose polytope norm at b exceeds 1 - THRESHOLD becomes a vertex
 MAX_VERTICES = 80
 PREC = 53  # bits of the balls (the checker uses the same)
-MAX_CUTS = 64  # sub-intervals of [c, b] (each costs the checker about 30 ms)
+MAX_CUTS = 16  # sub-intervals of [c, b] (a first-order cell costs the checker 10-130 ms, by the polytope's size)
 UNIT = QQ(1) / 64  # the constant roots: UNIT times the unit vectors
 QQx = PolynomialRing(QQ, "x")
 
