@@ -296,7 +296,7 @@ def test_row_convergence_boundaries(workspace):
     v = workspace.verdicts()[P + "table2.row2.continuity"]
     assert v["verdict"] == "refuted"
     convergence = v["derived"].split("; C^1")[0]  # the slice's C^0 part (the higher classes follow)
-    ends = re.findall(r"root of ([^)]+)\)", convergence)
+    ends = set(re.findall(r"root of ([^)]+)\)", convergence))  # an end closed from both sides is named twice
     assert len(ends) == 2
     for end in ends:
         assert sympy.Poly(sympy.sympify(end.replace("**", "^")), a).monic() in polynomials
