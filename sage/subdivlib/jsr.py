@@ -32,21 +32,18 @@ def spectral_radius(m: np.ndarray) -> float:
 
 def best_product(mats: list[np.ndarray], max_length: int) -> tuple[float, tuple[int, ...]]:
     """The word of length ``<= max_length`` with the largest ``rho^{1/|w|}`` (shortest, then first in
-    lexicographic order, among ties up to 1e-12); the prefix of each word is reused."""
+    lexicographic order, among ties up to 1e-12); the prefix of each word is reused, and the spectra
+    of one length are computed in one call."""
     best, best_word = -1.0, (0,)
     frontier = [((), np.eye(mats[0].shape[0]))]
     for length in range(1, max_length + 1):
-        nxt = []
-        for word, m in frontier:
-            for e, t in enumerate(mats):
-                p = m @ t
-                w = word + (e,)
-                nxt.append((w, p))
-                if _is_canonical(w):
-                    value = spectral_radius(p) ** (1.0 / length)
-                    if value > best + 1e-12:
-                        best, best_word = value, w
-        frontier = nxt
+        frontier = [(word + (e,), m @ t) for word, m in frontier for e, t in enumerate(mats)]
+        canonical = [(w, p) for w, p in frontier if _is_canonical(w)]
+        radii = np.abs(np.linalg.eigvals(np.array([p for _, p in canonical]))).max(axis=1)
+        for (w, _), radius in zip(canonical, radii):
+            value = float(radius) ** (1.0 / length)
+            if value > best + 1e-12:
+                best, best_word = value, w
     return best, best_word
 
 
@@ -89,10 +86,12 @@ def minimal_norm(vertices: np.ndarray, x: np.ndarray) -> tuple[float, list[int] 
 
 
 def _pivot(tab: np.ndarray, basis: list[int], i: int, j: int) -> None:
+    """Pivot on ``(i, j)``: row ``i`` scaled to ``tab[i, j] = 1``, then subtracted from every other row
+    (all rows at once; the same floating-point operations row by row)."""
     tab[i] /= tab[i, j]
-    for k in range(tab.shape[0]):
-        if k != i and tab[k, j] != 0.0:
-            tab[k] -= tab[k, j] * tab[i]
+    factors = tab[:, j].copy()
+    factors[i] = 0.0
+    tab -= np.outer(factors, tab[i])
     basis[i] = j
 
 

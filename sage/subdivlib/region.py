@@ -12,7 +12,9 @@ The mask is affine in ``(x, y)``, hence so are ``q_k`` and its transition matric
   ``e, i``, ``T_e v_i = V_S c`` on ``n`` listed vertices with ``|c|_1 < 1`` (exact), so
   ``||T_e||_P < 1`` at the corners; ``T_e(x, y)`` is affine and the cell the convex hull of its
   corners, so ``||T_e||_P < 1`` on the whole cell and the JSR is ``< 1`` there (``C^k``). A polytope
-  serves many cells: the parent's and the nearest ones are tried before a new one is built.
+  serves many cells: the parent's and the nearest ones are tried before a new one is built; its
+  LP duals reject most corners where it does not contract, and a basis that served a vertex at one
+  corner is tried first at the next (shared bases: one solve each in the checker).
 - **fails** (a word ``w`` and a sign ``s = +-1``): ``g(x, y) = s^n det(s I - T_w(x, y))``; the curve
   ``g = 0`` is where ``s`` is an eigenvalue of ``T_w`` (algebraic). Where every Bernstein coefficient
   of ``g`` on a cell is negative, the curve misses the cell and ``g < 0`` on it: ``s T_w`` has a real
@@ -189,8 +191,15 @@ class Polytope:
     v: Any  # the vertices as a QQ matrix (columns)
     centre: tuple[float, float]  # of the cell it was built for (a search order only)
     corners: dict[tuple[Any, Any], tuple[list[list[list[int]]], Any] | None] = field(default_factory=dict)
-    inverses: dict = field(default_factory=dict)
+    inverses: dict = field(default_factory=dict)  # basis -> exact inverse (contraction._solve)
+    float_inverses: dict[tuple[int, ...], np.ndarray] = field(default_factory=dict)
+    known: dict[tuple[int, int], list[int]] = field(default_factory=dict)  # (e, i) -> the basis used last
+    facets: np.ndarray | None = None  # rows h with |h . v_j| <= 1: ||u||_P >= |h . u| (LP duals)
     worst: tuple[int, int] | None = None  # the (e, i) whose float norm failed last
+    vf: np.ndarray = field(init=False)  # the vertices in floats, scaled to the unit size
+
+    def __post_init__(self) -> None:
+        self.vf = np.array(self.v, dtype=float) / contraction.SCALE
 
     def contracts_at(self, p: Plane, x: Any, y: Any) -> bool:
         """``||T_e(x, y) v_i||_P < 1`` for all ``e, i`` (bases by LP, norms exact); cached."""
@@ -198,36 +207,67 @@ class Polytope:
             self.corners[(x, y)] = self._bases(p, x, y)
         return self.corners[(x, y)] is not None
 
+    def _reused(self, vf: np.ndarray, e: int, i: int, image: np.ndarray) -> list[int] | None:
+        """The basis last used for ``T_e v_i`` (at another corner) where it still gives a float norm
+        ``< 1``: any such basis certifies the vertex, the LP optimum is not needed, and the checker
+        solves one system per basis for all the corners that share it."""
+        basis = self.known.get((e, i))
+        if basis is None:
+            return None
+        key = tuple(basis)
+        if key not in self.float_inverses:
+            self.float_inverses[key] = np.linalg.inv(vf[:, basis])
+        return basis if np.abs(self.float_inverses[key] @ image).sum() < 1 - 1e-9 else None
+
+    def _facet(self, vf: np.ndarray, basis: list[int], image: np.ndarray) -> None:
+        """Keep the dual of an optimal basis: with ``c = V_S^-1 u`` the LP's solution, ``h = sign(c)
+        V_S^-1`` satisfies ``|h . v_j| <= 1`` for every vertex (LP optimality), a supporting facet."""
+        inverse = np.linalg.inv(vf[:, basis])
+        h = np.sign(inverse @ image) @ inverse
+        if np.abs(h @ vf).max() <= 1 + 1e-9:
+            rows = [h] if self.facets is None else [*self.facets[-63:], h]
+            self.facets = np.array(rows)
+
     def _bases(self, p: Plane, x: Any, y: Any) -> tuple[list[list[list[int]]], Any] | None:
         """The bases at ``(x, y)`` and the largest exact norm ``sum |c|`` there, or ``None``. The float
-        norms (one LP per ``e, i``; the pair that failed last is tried first) filter before the
-        exact solutions."""
-        vf = np.array(self.v, dtype=float) / contraction.SCALE
+        norms filter before the exact solutions: a known facet ``h`` with ``|h . T_e v_i| > 1`` already
+        bounds a norm from below; else a basis used at another corner, else one LP per ``e, i`` (the
+        pair that failed last first)."""
+        vf = self.vf
         fx, fy = float(x), float(y)
         floats = [c + fx * a + fy * b for c, a, b in p.floats]
+        if self.facets is not None and any(np.abs(self.facets @ (f @ vf)).max() > 1 - 1e-9 for f in floats):
+            return None
         pairs = [(e, i) for e in range(len(floats)) for i in range(vf.shape[1])]
         if self.worst in pairs:
             pairs.remove(self.worst)
             pairs.insert(0, self.worst)
-        supports = {}
+        bases = {}
         for e, i in pairs:
-            value, support = jsr.minimal_norm(vf, floats[e] @ vf[:, i])
-            if support is None or value > 1 - 1e-9:
-                self.worst = (e, i)
-                return None  # the float norm already fails: no exact work
-            supports[(e, i)] = support
+            image = floats[e] @ vf[:, i]
+            basis = self._reused(vf, e, i, image)
+            if basis is None:
+                value, support = jsr.minimal_norm(vf, image)
+                if support is None or value > 1 - 1e-9:
+                    self.worst = (e, i)
+                    return None  # the float norm already fails: no exact work
+                basis = contraction._complete(self.v, support)
+                if basis:
+                    self._facet(vf, basis, image)
+            bases[(e, i)] = basis
         result, gamma = [], QQ(0)
         for e, t in enumerate(p.at(x, y)):
             images = t * self.v
             per_e = []
             for i in range(self.v.ncols()):
-                basis = contraction._complete(self.v, supports[(e, i)])
+                basis = bases[(e, i)]
                 value = contraction._solve(self.v, self.inverses, basis, images.column(i)) if basis else None
                 if value is None or value >= 1:
                     return None
                 gamma = max(gamma, value)
                 per_e.append(basis)
             result.append(per_e)
+        self.known.update(bases)
         return result, gamma
 
 
@@ -239,20 +279,11 @@ def mixed_rho(p: Plane, corners: list[tuple[Any, Any]]) -> tuple[float, tuple[in
     return rho, word, floats
 
 
-def mixed_rho(p: Plane, corners: list[tuple[Any, Any]]) -> tuple[float, tuple[int, ...], list[np.ndarray]]:
-    """The float estimate of the JSR of all ``T_e`` at the corners together (a common polytope norm
-    bounds it, so a cell is certified only where it is ``< 1``), its word and the matrices."""
-    floats = [c + float(x) * a + float(y) * b for c, a, b in p.floats for x, y in corners]
-    rho, word = jsr.best_product(floats, 3)
-    return rho, word, floats
-
-
-def build(p: Plane, corners: list[tuple[Any, Any]], limits: Limits) -> Polytope | None:
+def build(corners: list[tuple[Any, Any]], mixed: tuple[float, tuple[int, ...], list[np.ndarray]],
+          limits: Limits) -> Polytope | None:
     """A polytope invariant (floats, with a margin) for the transition matrices at the corners of a
-    cell together; ``None`` where that family's estimate leaves no margin (``Limits.build_below``)."""
-    rho, word, floats = mixed_rho(p, corners)
-    if rho > limits.build_below:
-        return None
+    cell together (``mixed``: their ``mixed_rho``, below ``Limits.build_below``)."""
+    rho, word, floats = mixed
     poly = jsr.invariant_polytope(floats, rho + (1 - rho) * 0.8, jsr.leading_vectors(floats, word), limits.max_vertices)
     if poly is None:
         return None
@@ -448,13 +479,16 @@ class Search:
         for k in dict.fromkeys(order):
             if all(lv.polytopes[k].contracts_at(self.p, x, y) for x, y in corners):
                 return k
-        if self.rho(*corners[0]) > self.limits.build_below or mixed_rho(self.p, corners)[0] > self.limits.build_below:
+        if self.rho(*corners[0]) > self.limits.build_below:
             return None  # no margin for a common norm: not counted
+        mixed = mixed_rho(self.p, corners)
+        if mixed[0] > self.limits.build_below:
+            return None
         if lv.builds >= self.limits.max_builds:
             lv.exhausted = True
             return None
         lv.builds += 1
-        polytope = build(self.p, corners, self.limits)
+        polytope = build(corners, mixed, self.limits)
         if polytope is None or not all(polytope.contracts_at(self.p, x, y) for x, y in corners):
             return None
         lv.polytopes.append(polytope)
