@@ -382,27 +382,23 @@ def negative_on(w: Word, x0: Any, x1: Any, y0: Any, y1: Any) -> bool:
 def _candidate_word(mats: list[np.ndarray], length: int) -> tuple[tuple[int, ...], int, Any] | None:
     """The word of length ``<= length`` (shortest first) with a real leading eigenvalue ``lambda`` of
     modulus ``> 1`` and the largest ``rho^{1/|w|}``, the sign ``s`` of ``lambda`` and a dyadic threshold
-    between ``max(1, the other real eigenvalues of s T_w)`` and ``|lambda|``."""
+    between ``max(1, the other real eigenvalues of s T_w)`` and ``|lambda|`` (the spectra of one
+    length in one call)."""
     best = None
     frontier = [((), np.eye(mats[0].shape[0]))]
     for n in range(1, length + 1):
-        nxt = []
-        for word, m in frontier:
-            for e, t in enumerate(mats):
-                prod, w = m @ t, word + (e,)
-                nxt.append((w, prod))
-                values = np.linalg.eigvals(prod)
-                k = int(np.argmax(abs(values)))
-                lead = values[k]
-                if abs(lead) > 1 + 1e-9 and abs(lead.imag) < 1e-9:
-                    score = abs(lead) ** (1 / n)
-                    if best is None or score > best[0] + 1e-12:
-                        sign = 1 if lead.real > 0 else -1
-                        others = [sign * v.real for i, v in enumerate(values) if i != k and abs(v.imag) < 1e-9]
-                        below = max([1.0] + others)
-                        if below < abs(lead) - 1e-9:
-                            best = (score, w, sign, _between(below, abs(lead)))
-        frontier = nxt
+        frontier = [(word + (e,), m @ t) for word, m in frontier for e, t in enumerate(mats)]
+        for (w, _), values in zip(frontier, np.linalg.eigvals(np.array([p for _, p in frontier]))):
+            k = int(np.argmax(abs(values)))
+            lead = values[k]
+            if abs(lead) > 1 + 1e-9 and abs(lead.imag) < 1e-9:
+                score = abs(lead) ** (1 / n)
+                if best is None or score > best[0] + 1e-12:
+                    sign = 1 if lead.real > 0 else -1
+                    others = [sign * v.real for i, v in enumerate(values) if i != k and abs(v.imag) < 1e-9]
+                    below = max([1.0] + others)
+                    if below < abs(lead) - 1e-9:
+                        best = (score, w, sign, _between(below, abs(lead)))
         if best is not None:
             return best[1], best[2], best[3]
     return None
@@ -479,6 +475,8 @@ class Search:
         for k in dict.fromkeys(order):
             if all(lv.polytopes[k].contracts_at(self.p, x, y) for x, y in corners):
                 return k
+        if lv.exhausted:
+            return None  # no build is left: the tests below could only say so again
         if self.rho(*corners[0]) > self.limits.build_below:
             return None  # no margin for a common norm: not counted
         mixed = mixed_rho(self.p, corners)
