@@ -356,3 +356,19 @@ def test_exact_sets_follow_the_published_range(workspace):
     after = workspace.verdicts()[C + "thm3.2"]
     assert (before["verdict"], after["verdict"]) == ("refuted", "confirmed")
     assert before["truth"] == after["truth"]
+
+
+def test_a_slice_that_is_not_c0_is_not_ck_either(workspace) -> None:
+    """C^k is contained in C^(k-1): every interval where a slice fails at a level fails at every higher
+    level too (the higher classes of a row are only certified, so their fails come from below)."""
+    assert workspace.check(P + "table2.row2.continuity") == 0
+    v = workspace.verdicts()[P + "table2.row2.continuity"]
+    value = lambda end: float(end["decimal"])  # noqa: E731  ("-inf"/"inf" included)
+    for piece in v["slice_truths"]:
+        levels = piece["levels"]
+        assert len(levels) > 1
+        for lower, higher in zip(levels, levels[1:]):
+            assert lower["fails"]
+            for a in lower["fails"]:
+                assert any(value(b["lo"]) <= value(a["lo"]) and value(a["hi"]) <= value(b["hi"])
+                           for b in higher["fails"]), (piece["slice"], higher["level"], a)

@@ -94,6 +94,7 @@ def compare(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome:
         texts = [smoothness.derived_text(facts, parts, parameter.name)]
         stable = level == 0 or smoothness.stable_shifts(line) is not None
         levels = [smoothness.truth(facts, parts, parameter.name, stable)]
+        below = smoothness.failing_cells(facts, stable)  # not C^0 there, so not C^k either
         classes = entry.get("classes", [])
         require(len(free) == 1 or not classes, "classes are decided for rows with one free parameter only")
         for expected_level, higher in enumerate(classes, start=level + 1):
@@ -103,8 +104,10 @@ def compare(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome:
                 raise CertificateError(f"slice {name}, C^{expected_level}: {error}") from None
             require(more["level"] == expected_level, "the classes must be the levels above, in order")
             texts.append(smoothness.derived_text(more, smoothness.merged(more["pieces"]), parameter.name))
-            levels.append(smoothness.truth(more, smoothness.merged(more["pieces"]), parameter.name,
-                                           smoothness.stable_shifts(line) is not None))
+            necessary = smoothness.stable_shifts(line) is not None
+            levels.append(smoothness.truth(more, smoothness.merged(more["pieces"]), parameter.name, necessary,
+                                           below))
+            below = below + smoothness.failing_cells(more, necessary)
         derived.append(f"{name}: {'; '.join(texts)}")
         truths.append({"slice": name, "levels": levels})
         for _, lo_node, hi_node, _ in published:

@@ -499,17 +499,24 @@ def _end_json(end: End, sign: int, name: str) -> dict:
             "interval": [str(value.lo), str(value.hi)]}
 
 
-def truth(facts: dict, parts: list[tuple[Fraction, Fraction]], name: str, necessary: bool) -> dict:
+def failing_cells(facts: dict, necessary: bool) -> list[tuple[Algebraic | None, Algebraic | None]]:
+    """The refuted cells of the level where its criterion is known to be necessary, else none."""
+    return [(lo, hi) for lo, hi, _, _ in facts["refuted"]] if necessary and facts["difference"] is not None else []
+
+
+def truth(facts: dict, parts: list[tuple[Fraction, Fraction]], name: str, necessary: bool,
+          below: list[tuple[Algebraic | None, Algebraic | None]] = ()) -> dict:
     """The exact sets of the level: ``holds`` (the pieces), ``fails`` (the refuted cells, closed at finite
-    ends; none where the criterion is not known to be necessary) and ``undecided`` (the complement),
-    each a sorted list of disjoint intervals."""
+    ends; none where the criterion is not known to be necessary; plus the cells ``below`` that fail at a
+    lower level, since C^k is contained in C^(k-1)) and ``undecided`` (the complement), each a sorted
+    list of disjoint intervals."""
     k = facts["level"]
     holds = holds_intervals(facts, parts)
     if facts["difference"] is None:
         fails = [((None, False), (None, False))] if necessary else []
         holds = []
     else:
-        cells = refuted_union([(lo, hi) for lo, hi, _, _ in facts["refuted"]]) if necessary else []
+        cells = refuted_union(failing_cells(facts, necessary) + list(below))
         fails = [((lo, lo is not None), (hi, hi is not None)) for lo, hi in cells]
     known = sorted(holds + fails, key=lambda i: Fraction(-10**30) if i[0][0] is None else
                    (i[0][0] if isinstance(i[0][0], Fraction) else _frac(i[0][0].lo)))
