@@ -169,21 +169,22 @@ LABELS: dict[str, Callable[[Items, dict | None], str | None]] = {
 }
 
 
-def row_slices_tex(cert: dict[str, Any]) -> str | None:
-    """A row's convergence certificate (kinds/row_smoothness.py), one line per axis slice: the
-    fixed values (``j`` of the family, the other free parameters 0) and what the slice certifies."""
+def row_slices_tex(claim: dict[str, Any]) -> str | None:
+    """A row's exact sets (the verdicts' ``slice_truths``), one line per axis slice and level: the
+    fixed values (``j`` of the family, the other free parameters 0), then where ``C^k`` fails, holds
+    and is undecided (decimals rounded inwards, undecided outwards)."""
     lines = []
     try:
-        for entry in cert["slices"]:
-            fixed = ([rf"j = {int(entry['j'])}"] if entry.get("j") is not None else []) + \
-                [rf"{(T.name_tex(str(o)) or str(o))} = 0" for o in entry["fixed"]]
-            results = [C.certified_tex({**level, "kind": "continuity"}) for level in [entry] + entry.get("classes", [])]
-            if any(r is None for r in results):
-                return None
-            lines.append(T.math((r",\ ".join(fixed) + r":\ " if fixed else "") + results[0]))
-            lines += [T.math(r) for r in results[1:]]
-    except (KeyError, TypeError, ValueError, IndexError, ZeroDivisionError):
-        return None
+        for piece in claim.get("slice_truths") or []:
+            for i, truth in enumerate(piece["levels"]):
+                sets, k = E.from_truth(truth), int(truth["level"])
+                parts = [rf"\text{{not }}C^{{{k}}}\text{{ on }}{E.compact_tex(sets.fails)}"] * bool(sets.fails) + \
+                    [rf"C^{{{k}}}\text{{ on }}{E.compact_tex(sets.holds)}"] * bool(sets.holds) + \
+                    [rf"\text{{undecided on }}{E.compact_tex(sets.undecided, outward=True)}"] * bool(sets.undecided)
+                head = T.text(str(piece["slice"])) + ": " if i == 0 and piece["slice"] != "the row" else ""
+                lines.append(head + T.math(r";\ ".join(parts)))
+    except (KeyError, TypeError, ValueError, IndexError) as e:
+        raise ValueError(f"claim {claim['id']}: field 'slice_truths': {e}") from None
     return r"\newline ".join(lines) or None
 
 
@@ -235,8 +236,8 @@ def shown(claim: dict[str, Any], which: str, cert: dict | None) -> str:
             typeset = None
         if typeset:
             return T.math(typeset)
-    if which == "derived" and cert and cert.get("kind") == "row_continuity":
-        typeset = row_slices_tex(cert)
+    if which == "derived" and kind == "row_continuity":
+        typeset = row_slices_tex(claim)
         if typeset:
             return typeset
     if which == "published" and claim.get("published_text"):  # as transcribed, not re-normalised

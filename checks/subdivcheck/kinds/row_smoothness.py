@@ -103,8 +103,8 @@ def compare(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome:
             except CertificateError as error:
                 raise CertificateError(f"slice {name}, C^{expected_level}: {error}") from None
             require(more["level"] == expected_level, "the classes must be the levels above, in order")
-            texts.append(smoothness.derived_text(more, smoothness.merged(more["pieces"]), parameter.name))
             necessary = smoothness.stable_shifts(line) is not None
+            texts.append(smoothness.derived_text(more, smoothness.merged(more["pieces"]), parameter.name, necessary))
             levels.append(smoothness.truth(more, smoothness.merged(more["pieces"]), parameter.name, necessary,
                                            below))
             below = below + smoothness.failing_cells(more, necessary)

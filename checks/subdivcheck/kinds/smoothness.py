@@ -590,11 +590,16 @@ def holds_text(facts: dict, parts: list[tuple[Fraction, Fraction]], name: str) -
     return " U ".join(texts)
 
 
-def derived_text(facts: dict, parts: list[tuple[Fraction, Fraction]], name: str) -> str:
+def derived_text(facts: dict, parts: list[tuple[Fraction, Fraction]], name: str, necessary: bool = True) -> str:
+    """The level's certified pieces and refuted cells in words; where the criterion is not known to be
+    necessary (no stable shifts known), the cells only say that the level-k criterion fails there."""
     k = facts["level"]
     if facts["difference"] is None:
         return f"not C^{k} except at special values (sigma_a^{k + 1} does not divide m(z))"
     certified = holds_text(facts, parts, name) or "{}"
     cells = refuted_union([(lo, hi) for lo, hi, _, _ in facts["refuted"]])
     refuted = " U ".join(_cell_text(lo, hi, name) for lo, hi in cells) or "{}"
+    if not necessary:
+        return (f"C^{k} certified on {certified}; the level-{k} criterion fails on {refuted} "
+                f"(not a refutation: stable shifts are not known)")
     return f"C^{k} certified on {certified}; not C^{k} on {refuted}"
