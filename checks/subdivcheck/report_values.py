@@ -170,19 +170,14 @@ LABELS: dict[str, Callable[[Items, dict | None], str | None]] = {
 
 
 def row_slices_tex(claim: dict[str, Any]) -> str | None:
-    """A row's exact sets (the verdicts' ``slice_truths``), one line per axis slice and level: the
-    fixed values (``j`` of the family, the other free parameters 0), then where ``C^k`` fails, holds
-    and is undecided (decimals rounded inwards, undecided outwards)."""
+    """A row's exact sets (the verdicts' ``slice_truths``), one line per axis slice and level, in the
+    words of every continuity claim (``report_exact.sets_text``), after the slice's fixed values."""
     lines = []
     try:
         for piece in claim.get("slice_truths") or []:
             for i, truth in enumerate(piece["levels"]):
-                sets, k = E.from_truth(truth), int(truth["level"])
-                parts = [rf"\text{{not }}C^{{{k}}}\text{{ on }}{E.compact_tex(sets.fails)}"] * bool(sets.fails) + \
-                    [rf"C^{{{k}}}\text{{ on }}{E.compact_tex(sets.holds)}"] * bool(sets.holds) + \
-                    [rf"\text{{undecided on }}{E.compact_tex(sets.undecided, outward=True)}"] * bool(sets.undecided)
                 head = T.text(str(piece["slice"])) + ": " if i == 0 and piece["slice"] != "the row" else ""
-                lines.append(head + T.math(r";\ ".join(parts)))
+                lines.append(head + E.sets_text(E.from_truth(truth)))
     except (KeyError, TypeError, ValueError, IndexError) as e:
         raise ValueError(f"claim {claim['id']}: field 'slice_truths': {e}") from None
     return r"\newline ".join(lines) or None
