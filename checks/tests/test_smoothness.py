@@ -295,18 +295,17 @@ def test_row_convergence_boundaries(workspace):
     assert workspace.check(P + "table2.row2.continuity") == 0
     v = workspace.verdicts()[P + "table2.row2.continuity"]
     assert v["verdict"] == "refuted"
-    convergence = v["derived"].split("; C^1")[0]  # the slice's C^0 part (the higher classes follow)
-    ends = set(re.findall(r"root of ([^)]+)\)", convergence))  # an end closed from both sides is named twice
-    assert len(ends) == 2
-    for end in ends:
-        assert sympy.Poly(sympy.sympify(end.replace("**", "^")), a).monic() in polynomials
-    truth = v["truth"]  # the one slice's exact C^0 set: it fails from the same two roots outwards
+    truth = v["truth"]  # the one slice's exact C^0 set: it fails from two algebraic ends outwards
     assert truth == v["slice_truths"][0]["levels"][0] and truth["level"] == 0
     fails = truth["fails"]
     assert [fails[0]["lo"]["exact"], fails[1]["hi"]["exact"]] == ["-oo", "oo"]
-    for end in (fails[0]["hi"], fails[1]["lo"]):
-        text = re.fullmatch(r"the root of (.+) in \[.+\]", end["exact"]).group(1)
-        assert end["closed"] and sympy.Poly(sympy.sympify(text), a).monic() in polynomials
+    ends = (fails[0]["hi"], fails[1]["lo"])
+    assert len({tuple(end["poly"]) for end in ends}) == 2
+    for end in ends:  # the structured end: integer coefficients (constant first) and an isolating interval
+        poly = sympy.Poly(list(reversed(end["poly"])), a)
+        lo, hi = (sympy.Rational(x) for x in end["interval"])
+        assert end["closed"] and poly.monic() in polynomials
+        assert poly.count_roots(lo, hi) == 1
 
 
 def _candidate(d: dict) -> dict:
