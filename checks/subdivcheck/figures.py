@@ -1016,8 +1016,10 @@ def region_figures(claim: dict[str, Any], cert: dict[str, Any] | None) -> list[F
             rf" The circle marks the smoothest member found, $({best['point'][0]}, {best['point'][1]})$, "
             rf"$C^{{{best['class']}}}$ with H\"older exponent in $[{best['holder_lower']}, {best['holder_upper']}]$.")
     picture = figures_region.region_figure(claim, cert)
-    curves = (r"; black: the algebraic curves $g_w = 0$ of the failing products, where they cross "
-              r"the undecided cells" if r"\fill[black]" in picture else "")
+    curves = (r"; lines: the algebraic curves $\det(I \mp T_w) = 0$ where $\pm 1$ is an eigenvalue of a "
+              r"product $T_w$ that refutes cells (the boundary $\rho(T_w) = 1$ where it is the leading one; "
+              r"a complex pair crossing the unit circle has no such curve)"
+              if figures_region.boundary_words(cert["region"]) else "")
     caption = (rf"The plane of ${C.param_tex(p)}, {C.param_tex(q)}$ of \claimplace{{{claim['id']}}} "
                rf"(the ticks are the ends of the certified box): cells certified "
                rf"$C^0$ to $C^3$ (light to dark blue), where $C^0$ fails (red), undecided "

@@ -1,13 +1,13 @@
 """The figure of one two-parameter family (issue 13): the studied box, coloured on a raster (so the
 picture stays small whatever the number of cells) by the highest level a certified cell gives each
-pixel (C^0 .. C^3), red where C^0 fails, white where undecided; the algebraic curves ``g = 0`` of the
-level-0 failing words where they cross the undecided band (sign changes on a grid); the axis slices
-(dashed); the smoothest member; a legend of the colours. Drawn with TikZ from the certificate's ``region``;
+pixel (C^0 .. C^3), red where C^0 fails, white where undecided; the boundary curves
+``det(I - s T_w) = 0`` of the products that refute cells at level 0 (the exact polynomials of the
+certificate's words of threshold 1, drawn from their values on a grid), labelled; the axis slices
+(dashed); the smoothest member; a legend of the colours and curves. Drawn with TikZ from the certificate's ``region``;
 :func:`region_figure` gives the ``tikzpicture``, :func:`write_region_pdf` a PDF file.
 """
 from __future__ import annotations
 
-import json
 import subprocess
 import tempfile
 from fractions import Fraction
@@ -15,6 +15,7 @@ from pathlib import Path
 
 COLOURS = ("blue!15", "blue!35", "blue!60", "blue!85")  # C^0 .. C^3 certified
 FAILS, UNDECIDED = "red!25", "white"
+CURVES = ("black", "green!50!black", "orange!90!black", "violet", "brown", "cyan!60!black")  # the boundary curves
 WIDTH, HEIGHT = 11.0, 7.0  # cm
 COLUMNS, ROWS = 176, 112  # the raster of the cells' colours (16 per cm)
 
@@ -31,15 +32,15 @@ def _polynomial(terms: list) -> list[tuple[int, int, float]]:
     return [(int(i), int(j), float(Fraction(c))) for (i, j), c in terms]
 
 
-def _curve_points(terms: list, box: list[list[Fraction]], steps: int = 60) -> list[tuple[float, float]]:
-    """Midpoints of the grid edges where ``g`` changes sign (the curve ``g = 0``, for drawing only)."""
+def _grid(terms: list, box: list[list[Fraction]], steps: int) -> tuple[list[float], list[float], list[list[float]]]:
+    """``g`` on a ``steps x steps`` grid of the box (floats: for drawing only), Horner in ``y``."""
     g = _polynomial(terms)
     (x0, x1), (y0, y1) = [[float(v) for v in side] for side in box]
     xs = [x0 + (x1 - x0) * k / steps for k in range(steps + 1)]
     ys = [y0 + (y1 - y0) * k / steps for k in range(steps + 1)]
     degree = max(j for _, j, _ in g)
     grid = []
-    for x in xs:  # g(x, y) = sum_j c_j(x) y^j, then Horner in y
+    for x in xs:  # g(x, y) = sum_j c_j(x) y^j
         c = [0.0] * (degree + 1)
         for i, j, v in g:
             c[j] += v * x**i
@@ -50,14 +51,42 @@ def _curve_points(terms: list, box: list[list[Fraction]], steps: int = 60) -> li
                 total = total * y + v
             row.append(total)
         grid.append(row)
-    points = []
-    for a in range(steps + 1):
-        for b in range(steps + 1):
-            if a < steps and (grid[a][b] < 0) != (grid[a + 1][b] < 0):
-                points.append(((xs[a] + xs[a + 1]) / 2, ys[b]))
-            if b < steps and (grid[a][b] < 0) != (grid[a][b + 1] < 0):
-                points.append((xs[a], (ys[b] + ys[b + 1]) / 2))
-    return points
+    return xs, ys, grid
+
+
+def _curve_segments(terms: list, box: list[list[Fraction]], steps: int = 96) -> list[tuple[tuple[float, float], ...]]:
+    """The real zero set of ``g`` as segments (marching squares: per grid square, the points where ``g``
+    changes sign on its edges, linearly interpolated, joined in pairs)."""
+    xs, ys, g = _grid(terms, box, steps)
+    segments = []
+    for a in range(steps):
+        for b in range(steps):
+            ring = [(a, b), (a + 1, b), (a + 1, b + 1), (a, b + 1)]
+            points = []
+            for (i, j), (k, m) in zip(ring, ring[1:] + ring[:1]):
+                u, v = g[i][j], g[k][m]
+                if (u < 0) != (v < 0):
+                    t = u / (u - v)
+                    points.append((xs[i] + t * (xs[k] - xs[i]), ys[j] + t * (ys[m] - ys[j])))
+            segments += [tuple(points[n:n + 2]) for n in range(0, len(points) - 1, 2)]
+    return segments
+
+
+def boundary_words(cert: dict) -> list[dict]:
+    """The level-0 failing words with threshold 1, one per product and sign: ``g = det(I - s T_w)``,
+    whose zero set is where ``s`` is an eigenvalue of ``T_w`` (the boundary ``rho(T_w) = 1`` where ``s``
+    is its leading eigenvalue); verified with the certificate's words."""
+    seen: dict[tuple, dict] = {}
+    for word in cert["levels"][0]["words"]:
+        if Fraction(word["threshold"]) == 1:
+            seen.setdefault((tuple(word["word"]), int(word["sign"])), word)
+    return [seen[k] for k in sorted(seen, key=lambda k: (len(k[0]), k))]
+
+
+def curve_label(word: dict) -> str:
+    """The label ``det(I - T_0 T_1) = 0`` (sign 1) or ``det(I + T_0) = 0`` (sign -1), in TeX."""
+    product = " ".join(f"T_{{{e}}}" for e in word["word"])
+    return rf"$\det(I {'-' if int(word['sign']) == 1 else '+'} {product}) = 0$"
 
 
 def _raster(cert: dict, box: list[list[Fraction]]) -> list[list[tuple[int, int, str]]]:
@@ -108,12 +137,11 @@ def region_figure(entry: dict, certificate: dict) -> str:
             a, c = x0 + (x1 - x0) * start / COLUMNS, x0 + (x1 - x0) * end / COLUMNS
             b, e = y0 + (y1 - y0) * row / ROWS, y0 + (y1 - y0) * (row + 1) / ROWS
             lines.append(rf"\fill[{fill}] {pt(a, b)} rectangle {pt(c, e)};")
-    filled = {(row, c) for row, runs in enumerate(colour) for start, end, _ in runs for c in range(start, end)}
-    dots = [pt(x, y) for word in {json.dumps(w["g"]): w for w in cert["levels"][0]["words"]}.values()
-            for x, y in _curve_points(word["g"], box)  # the curves of the C^0 failures, in the undecided band
-            if (min(int((y - y0) / (y1 - y0) * ROWS), ROWS - 1), min(int((x - x0) / (x1 - x0) * COLUMNS), COLUMNS - 1)) not in filled]
-    for k in range(0, len(dots), 200):
-        lines.append(r"\fill[black] " + " ".join(f"{d} circle (0.25pt)" for d in dots[k:k + 200]) + ";")
+    curves = boundary_words(cert)
+    for n, word in enumerate(curves):  # the exact boundary polynomials, drawn on a grid
+        segments = [rf"{pt(*a)} -- {pt(*b)}" for a, b in _curve_segments(word["g"], box)]
+        for k in range(0, len(segments), 150):
+            lines.append(rf"\draw[{CURVES[n % len(CURVES)]}, line width=0.5pt] " + " ".join(segments[k:k + 150]) + ";")
     if x0 < 0 < x1:
         lines.append(rf"\draw[dashed] {pt(0, y0)} -- {pt(0, y1)};")
     if y0 < 0 < y1:
@@ -135,6 +163,10 @@ def region_figure(entry: dict, certificate: dict) -> str:
         left = n * WIDTH / len(keys)
         lines.append(rf"\filldraw[fill={fill}, draw=black!50] ({left:.2f},-1.25) rectangle ++(0.3,0.25) "
                      rf"node[right, black, font=\footnotesize, yshift=-3.5pt] {{{text}}};")
+    for n, word in enumerate(curves):  # the curves' keys, two per legend row below the colours
+        left, down = (n % 2) * WIDTH / 2, -1.62 - 0.42 * (n // 2 + (best is not None))
+        lines.append(rf"\draw[{CURVES[n % len(CURVES)]}, line width=0.8pt] ({left:.2f},{down + 0.12:.2f}) -- ++(0.3,0) "
+                     rf"node[right, black, font=\footnotesize] {{{curve_label(word)}}};")
     if best is not None:  # the circle's key, a second legend row
         lines.append(r"\draw[thick] (0.15,-1.62) circle (2pt) node[right=3pt, font=\footnotesize] "
                      r"{the smoothest member found};")

@@ -35,6 +35,7 @@ import sympy
 from . import exact
 from .difference import require
 from .exact import CertificateError, fq
+from .expr import rational
 from .kinds import smoothness
 from .polytope import verify_polytope_norm
 from .transcription import SchemeEntry
@@ -81,7 +82,8 @@ def planes(s: sympy.Expr, x: sympy.Symbol, y: sympy.Symbol, arity: int, levels: 
 
 
 def _q(text: Any) -> flint.fmpq:
-    return fq(exact.q(text))
+    """A certificate's rational (canonical ``p`` or ``p/q`` text, or an integer)."""
+    return fq(rational(text) if isinstance(text, str) else text)
 
 
 def polytope_corners(parts: list, entry: dict) -> set[tuple[flint.fmpq, flint.fmpq]]:
@@ -105,25 +107,26 @@ def word_polynomial(parts: list, entry: dict, charpolys: dict) -> flint.fmpq_mpo
     """``g`` of a failing word, checked to be ``det(r I - s T_w(x, y))`` with the threshold ``r >= 1``
     (both of total degree ``<= n |w|``, so equality on the integer points ``i + j <= n |w|`` is
     identity). ``g < 0`` puts an odd number of real eigenvalues of ``s T_w`` above ``r``: ``rho(T_w) > 1``.
-    ``charpolys`` caches the characteristic polynomials of ``s T_w`` at the points (words recur with
-    other thresholds)."""
+    ``charpolys`` caches the characteristic polynomials ``chi`` of ``T_w`` at the points (words recur with
+    the other sign and other thresholds): ``det(r I - s T_w) = s^n chi(s r)`` (``s^2 = 1``)."""
     word, sign, r = [int(e) for e in entry["word"]], int(entry["sign"]), _q(entry["threshold"])
     require(sign in (1, -1) and bool(word) and all(0 <= e < len(parts) for e in word), "malformed failing word")
     require(r >= 1, f"the threshold {r} of word {word} is below 1")
     g = _context().from_dict({(int(i), int(j)): _q(c) for (i, j), c in entry["g"]})
-    bound = parts[0][0].nrows() * len(word)
+    n = parts[0][0].nrows()
+    bound = n * len(word)
     require(all(i + j <= bound for i, j in g.to_dict()), "the word's polynomial has too high a degree")
     for xv in range(bound + 1):
         for yv in range(bound + 1 - xv):
-            key = (tuple(word), sign, xv, yv)
+            key = (tuple(word), xv, yv)
             if key not in charpolys:
                 m = None
                 for e in word:
                     c, a, b = parts[e]
                     step = c + a * xv + b * yv
                     m = step if m is None else m * step
-                charpolys[key] = (m * sign).charpoly()
-            require(g(flint.fmpq(xv), flint.fmpq(yv)) == charpolys[key](r),  # det(r I - s M)
+                charpolys[key] = m.charpoly()
+            require(g(flint.fmpq(xv), flint.fmpq(yv)) == charpolys[key](sign * r) * sign**n,  # det(r I - s M)
                     f"the polynomial of word {word} differs from det(r I - s T_w) at ({xv}, {yv})")
     return g
 

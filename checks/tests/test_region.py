@@ -17,7 +17,7 @@ import pytest
 from conftest import ROOT
 from subdivcheck import region as region_check
 from subdivcheck.exact import CertificateError
-from subdivcheck.figures_region import region_figure
+from subdivcheck.figures_region import _curve_segments, boundary_words, curve_label, region_figure
 from subdivcheck.kinds import row_smoothness
 from subdivcheck.transcription import load
 
@@ -153,6 +153,25 @@ def test_class_from_the_hoelder_certificate(row: tuple) -> None:
     assert region_check.holder_class(1, 3, 2, flint.fmpq(1, 4)) == 1
     assert region_check.holder_class(1, 3, 2, flint.fmpq(1, 4) - flint.fmpq(1, 10**9)) == 2
     assert region_check.holder_class(1, 2, 2, flint.fmpq(1, 8)) == 1  # power 2 says C^1 at most
+
+
+def test_boundary_curves() -> None:
+    """The figure's curves: one per product and sign among the level-0 words of threshold 1 (shortest
+    first), labelled ``det(I -+ T_w) = 0``; the zero set of ``x^2 + y^2 - 1/4`` is drawn on the circle
+    of radius 1/2 (within the grid's resolution)."""
+    circle = [[[2, 0], "1"], [[0, 2], "1"], [[0, 0], "-1/4"]]
+    words = [{"word": [0, 1], "sign": -1, "threshold": "1", "g": circle},
+             {"word": [0], "sign": 1, "threshold": "5/4", "g": circle},
+             {"word": [0, 1], "sign": -1, "threshold": "1", "g": circle},
+             {"word": [1], "sign": 1, "threshold": "1", "g": circle}]
+    chosen = boundary_words({"levels": [{"words": words}]})
+    assert [(w["word"], w["sign"]) for w in chosen] == [([1], 1), ([0, 1], -1)]
+    assert curve_label(chosen[0]) == r"$\det(I - T_{1}) = 0$"
+    assert curve_label(chosen[1]) == r"$\det(I + T_{0} T_{1}) = 0$"
+    box = [[Fraction(-1), Fraction(1)], [Fraction(-1), Fraction(1)]]
+    segments = _curve_segments(circle, box)
+    assert len(segments) > 50
+    assert all(abs((x * x + y * y) ** 0.5 - 0.5) < 0.01 for segment in segments for x, y in segment)
 
 
 MASK = "-a,b,1/2+a,1-2*b,1/2+a,b,-a"  # sums to 2, sigma divides it for all (a, b)

@@ -25,9 +25,10 @@ The mask is affine in ``(x, y)``, hence so are ``q_k`` and its transition matric
   ``sigma q_k`` convergent, ``sigma q_{k-1}`` then C^1).
 - cells neither certified are split (balanced quadtree of dyadic cells, breadth first, sorted) down
   to ``Limits.depth`` along the boundary of the level below and ``Limits.inner`` levels deeper inside
-  the cells certified there (where the level's own boundary runs); level ``k`` starts from the cells of level ``k - 1`` that are certified or
-  undecided (neither failing nor noncontractive), so its
-  work stays inside the region of the level below and the undecided band along the boundaries.
+  the cells certified there (where the level's own boundary runs), and at level 0 ``Limits.edge``
+  levels deeper on the failing side of the boundary (failing words only); level ``k`` starts from
+  the cells of level ``k - 1`` that are certified or undecided (neither failing nor noncontractive),
+  so its work stays inside the region of the level below and the undecided band along the boundaries.
 - the smoothest member: a float search for the smallest ``JSR(m / sigma^{k+1})`` over the cells
   certified at the highest level ``k``, then the Hoelder certificate of ``smoothness.holder`` on the
   line through that point (exact bounds).
@@ -53,6 +54,7 @@ from .transition import DifferenceScheme, difference_scheme
 class Limits:
     depth: int = 6  # quadtree levels below the box, along the boundary of the level below
     inner: int = 2  # further levels inside the cells certified at the level below (levels k >= 1)
+    edge: int = 2  # further levels on the failing side of the boundary (level 0, failing words only)
     scan_length: int = 4  # words of the float JSR estimates at the corners
     fail_length: int = 4  # words tried for a failing cell
     max_vertices: int = 60
@@ -61,6 +63,10 @@ class Limits:
     build_below: float = 0.95  # a polytope is built only where the estimates (corners, and all together) are below
     try_below: float = 0.995  # known polytopes are tried only where the corner estimates are below
     levels: int = 4  # C^0 .. C^3
+
+    @property
+    def deepest(self) -> int:
+        return self.depth + max(self.inner, self.edge)
 
 
 @dataclass
@@ -513,34 +519,40 @@ class Search:
 
     def run(self, box: list[list[Any]], start: list[tuple[Cell, int]]) -> None:
         """Breadth first from the ``start`` cells (with their depth limits), splitting a cell neither
-        certified down to its limit (deterministic: cells in sorted order, every limit a count)."""
+        certified down to its limit; at level 0 a cell at its limit where the estimates exceed 1 is
+        split ``Limits.edge`` levels further trying failing words only (the failing side of the
+        boundary, cheap to certify: the undecided band narrows to the holding side; such cells, not C^0
+        at a point, cannot hold at a higher level, which starts without them). Deterministic: cells in
+        sorted order, every limit a count."""
         lv = self.lv
         self.sides = (float(box[0][1] - box[0][0]), float(box[1][1] - box[1][0]))
         fail_type = "f" if lv.level == 0 else "n"
+        deepest = self.limits.deepest
         queue: dict[int, list[tuple[Cell, int, int | None, int | None]]] = {}
         for cell, limit in start:
             queue.setdefault(cell[0], []).append((cell, limit, None, None))
-        for d in range(self.limits.depth + self.limits.inner + 1):
+        for d in range(deepest + 1):
             for cell, limit, hp, hw in sorted(queue.get(d, []), key=lambda c: c[0]):
                 x0, x1, y0, y1 = bounds(box, cell)
                 corners = [(x, y) for x in (x0, x1) for y in (y0, y1)]
                 estimates = [self.rho(x, y) for x, y in corners]
-                k = self.holds(corners, hp) if max(estimates) < self.limits.try_below else None
+                k = self.holds(corners, hp) if d <= limit and max(estimates) < self.limits.try_below else None
                 if k is not None:
                     lv.cells[cell] = ("h", k)
                     continue
                 centre = self.rho((x0 + x1) / 2, (y0 + y1) / 2)
-                k = self.fails((x0, x1, y0, y1), hw) if max(centre, min(estimates)) > 1 + 1e-9 else None
+                above = max(centre, min(estimates)) > 1 + 1e-9
+                k = self.fails((x0, x1, y0, y1), hw) if above else None
                 if k is not None:
                     lv.cells[cell] = (fail_type, k)
                     continue
-                hw = k if k is not None else hw
-                if d >= limit:
-                    lv.undecided.append((cell, limit))
-                else:
+                edge = lv.level == 0 and max(centre, *estimates) > 1 + 1e-9 and d < self.limits.depth + self.limits.edge
+                if d < limit or edge:
                     _, i, j = cell
                     queue.setdefault(d + 1, []).extend(((d + 1, 2 * i + a, 2 * j + b), limit, hp, hw)
                                                        for a in (0, 1) for b in (0, 1))
+                else:
+                    lv.undecided.append((cell, limit))
 
 
 def decide_level(p: Plane | None, level: int, box: list[list[Any]], start: list[tuple[Cell, int]], limits: Limits) -> Level:
@@ -680,7 +692,8 @@ def region(scheme: Scheme, limits: Limits = Limits(), box: list[list[Any]] | Non
     for k in range(limits.levels):
         lv = decide_level(planes[k], k, box, start, limits)
         levels.append(lv)
-        start = sorted([(c, limits.depth + limits.inner) for c, (t, _) in lv.cells.items() if t == "h"] + lv.undecided)
+        start = sorted([(c, limits.depth + limits.inner) for c, (t, _) in lv.cells.items() if t == "h"]
+                       + [(c, limit) for c, limit in lv.undecided if c[0] <= limit])  # not the failing side's
     inherited = _area(box, [c for c, (t, _) in levels[0].cells.items() if t == "f"])
     stalled = [QQ(0)]
     for lv in levels[:-1]:
@@ -689,6 +702,6 @@ def region(scheme: Scheme, limits: Limits = Limits(), box: list[list[Any]] | Non
             "box": [[encode.rational(v) for v in side] for side in box],
             "outer": None if b is None else {"box": [[encode.rational(v) for v in side] for side in b["box"]],
                                              "matrix": b["strip_matrix"], "word": b["word"]},
-            "depth": limits.depth + limits.inner,
+            "depth": limits.deepest,
             "levels": [level_entry(lv, box, inherited if lv.level else QQ(0), stalled[lv.level]) for lv in levels],
             "smoothest": smoothest(scheme, box, levels)}
