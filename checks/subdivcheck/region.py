@@ -10,9 +10,9 @@ Per level ``k``: ``q_k = a^k S / sigma^{k+1}`` is affine in ``(x, y)``, so are i
 - holds cell: a polytope ``P = absconv(V)`` (integer vertices) with ``||T_e||_P <= gamma < 1`` at the
   four corners of the cell (``polytope.verify_polytope_norm``); ``T_e`` is affine and the cell the
   convex hull of its corners, so ``||T_e||_P < 1`` on the whole cell: JSR ``< 1``, ``C^k`` there.
-- failing cell (a word ``w``, a sign ``s``, a threshold ``r >= 1``): ``g = det(r I - s T_w)`` (total
-  degree ``<= n |w|``, checked on the integer points ``i + j <= n |w|``, which determine such a
-  polynomial) has only negative Bernstein coefficients on the cell, so the algebraic curve ``g = 0``
+- failing cell (a word ``w``, a sign ``s``, a threshold ``r >= 1``): ``g = det(r I - s T_w)`` (degrees
+  bounded by the ranks of the parameter parts ``X_e``, ``Y_e``, checked on the integer points of the
+  lower set of those bounds, which determine such a polynomial: ``word_polynomial``) has only negative Bernstein coefficients on the cell, so the algebraic curve ``g = 0``
   (where ``r`` is an eigenvalue of ``s T_w``) misses the cell and ``s T_w`` has an odd number of real
   eigenvalues above ``r`` on all of it: ``rho(T_w) > 1``. At level 0 ``C^0`` fails there (no stable shifts needed, Dyn 1992); at ``k >= 1``
   the level-``k`` difference scheme does not contract (``noncontractive``: a failure of ``C^k`` only
@@ -103,21 +103,41 @@ def _context() -> flint.fmpq_mpoly_ctx:
     return flint.fmpq_mpoly_ctx.get(("x", "y"), "lex")
 
 
-def word_polynomial(parts: list, entry: dict, charpolys: dict) -> flint.fmpq_mpoly:
-    """``g`` of a failing word, checked to be ``det(r I - s T_w(x, y))`` with the threshold ``r >= 1``
-    (both of total degree ``<= n |w|``, so equality on the integer points ``i + j <= n |w|`` is
-    identity). ``g < 0`` puts an odd number of real eigenvalues of ``s T_w`` above ``r``: ``rho(T_w) > 1``.
-    ``charpolys`` caches the characteristic polynomials ``chi`` of ``T_w`` at the points (words recur with
-    the other sign and other thresholds): ``det(r I - s T_w) = s^n chi(s r)`` (``s^2 = 1``)."""
+def degree_bounds(parts: list) -> list[tuple[int, int, int]]:
+    """Per transition matrix ``T_e = C_e + x X_e + y Y_e``: ``rank X_e``, ``rank Y_e``, ``rank [X_e | Y_e]``."""
+    n = parts[0][0].nrows()
+    return [(a.rank(), b.rank(), flint.fmpq_mat(n, 2 * n, [v for i in range(n) for v in
+                                                          [a[i, j] for j in range(n)] + [b[i, j] for j in range(n)]]).rank())
+            for _, a, b in parts]
+
+
+def word_polynomial(parts: list, ranks: list[tuple[int, int, int]], entry: dict, charpolys: dict) -> flint.fmpq_mpoly:
+    """``g`` of a failing word, checked to be ``det(r I - s T_w(x, y))`` with the threshold ``r >= 1``.
+    ``g < 0`` puts an odd number of real eigenvalues of ``s T_w`` above ``r``: ``rho(T_w) > 1``.
+
+    Degrees (``ranks`` from ``degree_bounds``): on a line ``(a + t u, b + t v)`` the factors are ``A_e + t N_e``
+    with ``rank N_e <= rank [X_e | Y_e]``, and ``det(r I - s F_1 .. F_k)`` is the determinant of the
+    ``kn x kn`` block matrix with ``r I, I, .., I`` on the diagonal and ``-s F_1, -F_2, .., -F_k`` beside
+    it (cyclically; Schur complements), affine in ``t`` with a ``t`` part of rank ``<= R = sum rank N_e``;
+    ``det(K + t B)`` has degree ``<= rank B`` (its ``t^m`` coefficient is a sum of products with ``m x m``
+    minors of ``B``). So ``deg_x <= D_x = sum rank X_e``, ``deg_y <= D_y = sum rank Y_e`` and the total
+    degree is ``<= D = min(n |w|, sum rank [X_e | Y_e])``; both sides lie in the span of the monomials
+    of the lower set ``S = {i <= D_x, j <= D_y, i + j <= D}``, and equality on the integer points ``S``
+    is identity (lower sets are unisolvent on their points: ``p(0, y) = 0`` there gives ``p = x p'``,
+    then induction on ``D_x`` with ``p'(x + 1, y)``). ``charpolys`` caches the characteristic
+    polynomials ``chi`` of ``T_w`` at the points (words recur with the other sign and other
+    thresholds): ``det(r I - s T_w) = s^n chi(s r)`` (``s^2 = 1``)."""
     word, sign, r = [int(e) for e in entry["word"]], int(entry["sign"]), _q(entry["threshold"])
     require(sign in (1, -1) and bool(word) and all(0 <= e < len(parts) for e in word), "malformed failing word")
     require(r >= 1, f"the threshold {r} of word {word} is below 1")
     g = _context().from_dict({(int(i), int(j)): _q(c) for (i, j), c in entry["g"]})
     n = parts[0][0].nrows()
-    bound = n * len(word)
-    require(all(i + j <= bound for i, j in g.to_dict()), "the word's polynomial has too high a degree")
-    for xv in range(bound + 1):
-        for yv in range(bound + 1 - xv):
+    total = min(n * len(word), sum(ranks[e][2] for e in word))
+    dx, dy = (min(total, sum(ranks[e][k] for e in word)) for k in (0, 1))
+    require(all(i <= dx and j <= dy and i + j <= total for i, j in g.to_dict()),
+            "the word's polynomial has too high a degree")
+    for xv in range(dx + 1):
+        for yv in range(min(dy, total - xv) + 1):
             key = (tuple(word), xv, yv)
             if key not in charpolys:
                 m = None
@@ -239,7 +259,8 @@ def verify_level(parts: list | None, entry: dict, box: list[list[flint.fmpq]], d
     cells = _cells(entry, depth) if parts is not None else []
     polytopes = [polytope_corners(parts, p) for p in entry["polytopes"]] if parts is not None else []
     charpolys: dict = {}
-    words = [on_box(word_polynomial(parts, w, charpolys), box) for w in entry["words"]] if parts is not None else []
+    ranks = degree_bounds(parts) if parts is not None else []
+    words = [on_box(word_polynomial(parts, ranks, w, charpolys), box) for w in entry["words"]] if parts is not None else []
     seen: set[Cell] = set()
     blocked = failing | stalled
     inside_blocked = {a for c in blocked for a in _ancestors(c)}

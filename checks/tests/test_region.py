@@ -1,5 +1,5 @@
 """Two-parameter regions (issue 13): the committed certificate re-verifies, and each corrupted piece
-(a polytope corner, coefficient or basis, a failing product or cell, overlapping cells, an area, the
+(a polytope corner, coefficient or basis, a failing product, its polynomial's degree or cell, overlapping cells, an area, the
 box, the smoothest member) is caught by the check that names it; the figure is drawn from the
 certificate; the two-parameter analyzer rejects bad input with a message."""
 from __future__ import annotations
@@ -75,6 +75,13 @@ def _word_coefficient(region: dict) -> None:
     word["g"][0][1] = str(Fraction(word["g"][0][1]) + 1)
 
 
+def _high_term(region: dict) -> None:
+    """A term ``x^(d + 1)`` added to a one-letter word's ``g`` of ``x``-degree ``d``: within ``n |w|``,
+    beyond ``rank X_0`` (the bound the checker's points rely on; ``d`` reaches it for these masks)."""
+    word = next(w for w in region["levels"][0]["words"] if len(w["word"]) == 1)
+    word["g"].append([[max(i for (i, _), _ in word["g"]) + 1, 0], "1"])
+
+
 def _failing_cell(region: dict) -> None:
     """A holds cell relabelled as failing by the first word."""
     level = region["levels"][0]
@@ -113,6 +120,7 @@ CORRUPTIONS = {
     "polytope basis": (_repeat_basis, "is singular"),
     "failing product": (_flip_word, "differs from det(r I - s T_w)"),
     "failing polynomial": (_word_coefficient, "differs from det(r I - s T_w)"),
+    "failing polynomial degree": (_high_term, "the word's polynomial has too high a degree"),
     "failing cell": (_failing_cell, "the word's polynomial is not negative on it"),
     "overlapping cells": (_overlap, "overlaps another"),
     "noncontractive below": (_below_noncontractive, "overlaps a failing cell of level 0 or a noncontractive cell below"),
