@@ -64,7 +64,7 @@ derive_into = status=0; pids=(); \
   for paper in $(PAPERS); do $(PY) sage/sagerun.py sage/$$paper.sage $(1) & pids+=($$!); done; \
   for pid in "$${pids[@]}"; do wait $$pid || status=1; done; exit $$status
 DERIVE = $(call derive_into,proofs)
-CHECK = $(PY) -m subdivcheck.verdicts --papers checks/papers --proofs proofs --out build/verdicts.json
+CHECK = $(PY) -m subdivcheck.run --papers checks/papers --proofs proofs --out build/verdicts.json
 REPORT = $(PY) -m subdivcheck.report build/verdicts.json build --proofs proofs
 
 derive: $(STAMP)

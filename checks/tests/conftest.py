@@ -18,7 +18,7 @@ sys.path.insert(0, str(ROOT / "checks"))
 os.environ.setdefault("SOURCE_DATE_EPOCH", "946684800")
 os.environ.setdefault("FORCE_SOURCE_DATE", "1")
 
-from subdivcheck import verdicts  # noqa: E402
+from subdivcheck import run  # noqa: E402
 
 
 class Workspace:
@@ -41,8 +41,8 @@ class Workspace:
     def check(self, *only: str) -> int:
         """Run the checker on the copy: on the given claims only (fast), or on all of them."""
         selection = [arg for claim_id in only for arg in ("--only", claim_id)]
-        return verdicts.main(["--papers", str(self.papers), "--proofs", str(self.proofs), "--out",
-                              str(self.out), "--jobs", "1", *selection])
+        return run.main(["--papers", str(self.papers), "--proofs", str(self.proofs), "--out",
+                         str(self.out), "--jobs", "1", *selection])
 
     def verdicts(self) -> dict[str, dict]:
         return {c["id"]: c for c in json.loads(self.out.read_text())["claims"]}

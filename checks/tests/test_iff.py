@@ -10,7 +10,7 @@ import pytest
 from subdivcheck.exact import CertificateError
 from subdivcheck.kinds import smoothness
 from subdivcheck.transcription import load
-from subdivcheck.verdicts import check_groups
+from subdivcheck.run import check_groups
 
 from conftest import ROOT
 from test_huang_kinds import keep_only, set_in

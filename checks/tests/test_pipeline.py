@@ -66,11 +66,11 @@ def make_dry_run(tmp_path: Path, verdicts_text: str) -> str:
 
 
 def test_make_checks_again_over_a_partial_verdicts_file(tmp_path: Path) -> None:
-    assert "subdivcheck.verdicts" in make_dry_run(tmp_path, '{\n "claims": [],\n "complete": false,\n}\n')
+    assert "subdivcheck.run" in make_dry_run(tmp_path, '{\n "claims": [],\n "complete": false,\n}\n')
 
 
 def test_make_keeps_a_complete_verdicts_file(tmp_path: Path) -> None:
-    assert "subdivcheck.verdicts" not in make_dry_run(tmp_path, '{\n "claims": [],\n "complete": true,\n}\n')
+    assert "subdivcheck.run" not in make_dry_run(tmp_path, '{\n "claims": [],\n "complete": true,\n}\n')
 
 
 def test_the_report_refuses_a_partial_verdicts_file(tmp_path: Path) -> None:

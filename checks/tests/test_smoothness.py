@@ -85,10 +85,10 @@ def textbook(tmp_path_factory) -> dict[str, dict]:
                               str(base / "proofs"), str(base / "papers" / "textbook.toml")],
                              capture_output=True, text=True, env=env)
     assert derived.returncode == 0, derived.stderr
-    from subdivcheck import verdicts
+    from subdivcheck import run
 
     out = base / "verdicts.json"
-    assert verdicts.main(["--papers", str(base / "papers"), "--proofs", str(base / "proofs"), "--out", str(out)]) == 0
+    assert run.main(["--papers", str(base / "papers"), "--proofs", str(base / "proofs"), "--out", str(out)]) == 0
     return {c["id"]: c for c in json.loads(out.read_text())["claims"]}
 
 
