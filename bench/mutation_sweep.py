@@ -34,6 +34,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "checks"))
 
 from subdivcheck import verdicts  # noqa: E402
+from subdivcheck.notes import written  # noqa: E402
 from subdivcheck.transcription import load  # noqa: E402
 
 ENVELOPE = {"format", "claim", "kind", "scheme"}
@@ -111,7 +112,7 @@ def check(claim, scheme, data: dict, timeout: int) -> tuple[str, Any]:
         signal.signal(signal.SIGALRM, _alarm)
         signal.alarm(timeout)
         try:
-            entry = verdicts.check_claim(claim, scheme, Path(folder))
+            entry = written(verdicts.check_claim(claim, scheme, Path(folder)))
         except verdicts.CheckError as error:
             return "error", str(error).replace(folder, "proofs")
         except Timeout:

@@ -16,13 +16,21 @@ VERDICTS = ("confirmed", "erratum", "refuted", "supported", "open")
 
 
 @dataclass(frozen=True)
+class Note:
+    """A checker's note given by the facts the check established: the sentence is written above the
+    core, by the writer ``writer`` of ``subdivcheck.notes`` (called by the front end), from ``facts``."""
+    writer: str
+    facts: dict[str, Any]
+
+
+@dataclass(frozen=True)
 class Outcome:
     verdict: str
     published: str
     derived: Any  # text, or an exact value in the structured form of values.py
     published_tex: str | None
     derived_tex: str | None
-    note: str
+    note: str | Note
     extra: dict[str, Any] = field(default_factory=dict)  # further structured fields of the entry
 
 
@@ -66,16 +74,16 @@ def tex(value: Any) -> str:
     return sympy.latex(value if isinstance(value, sympy.Basic) else sympy.sympify(value), order="lex")
 
 
-def decide(claim: Claim, equal: bool, published: Any, derived: Any, note_equal: str,
-           note_differs: str) -> Outcome:
+def decide(claim: Claim, equal: bool, published: Any, derived: Any, note_equal: str | Note,
+           note_differs: str | Note) -> Outcome:
     """``confirmed`` or ``erratum`` (with the corrected value) for a comparison of values."""
     note = note_equal if equal else note_differs
     return Outcome("confirmed" if equal else "erratum", show(published), structured(derived),
                    tex(published), tex(derived), note, {"published_value": structured(published)})
 
 
-def decide_text(claim: Claim, equal: bool, published: object, derived: object, note_equal: str,
-                note_differs: str) -> Outcome:
+def decide_text(claim: Claim, equal: bool, published: object, derived: object, note_equal: str | Note,
+                note_differs: str | Note) -> Outcome:
     """Like :func:`decide` for values given as text (printed equations), never sympified."""
     text = lambda v: v if isinstance(v, str) else "[" + ", ".join(text(x) for x in v) + "]" if isinstance(v, (list, tuple)) else show(v)  # noqa: E731
     note = note_equal if equal else note_differs

@@ -2,7 +2,7 @@
 compare it with the paper, and write ``build/verdicts.json`` (docs/DESIGN.md, "Claim identifiers and
 verdicts"). The command-line front end above the trusted core: the run over all claims, its worker
 processes, the progress display, the summary counts and the file; each verdict is
-``verdicts.check_claim``'s.
+``verdicts.check_claim``'s, its note written by ``notes.py`` from the facts the check established.
 
 Any malformed transcription entry or certificate that fails to verify stops the run with a message
 naming the file and the entry and a non-zero exit; the previous verdicts file is left untouched
@@ -28,7 +28,13 @@ from .expr import ParseError
 from .outcome import VERDICTS
 from .progress import Progress
 from .transcription import ORIGINS, Claim, Transcription, TranscriptionError, load
+from .notes import written
 from .verdicts import CheckError, certificate_path, check_claim, schemes_of
+
+def entry(claim: Claim, transcription: Transcription, proofs: Path) -> dict:
+    """A claim's verdict entry as written: the core's verdict, its note written from the facts."""
+    return written(check_claim(claim, schemes_of(claim, transcription.schemes), proofs))
+
 
 _LOADED: dict[str, Transcription] = {}
 
@@ -37,7 +43,7 @@ def _check_in_worker(path: str, claim_ids: list[str], proofs: Path) -> list[dict
     """A group of claims, in a worker process that loads (once) the transcription they belong to."""
     transcription = _LOADED.get(path) or _LOADED.setdefault(path, load(Path(path)))
     claims = {c.id: c for c in transcription.claims}
-    return [check_claim(claims[i], schemes_of(claims[i], transcription.schemes), proofs) for i in claim_ids]
+    return [entry(claims[i], transcription, proofs) for i in claim_ids]
 
 
 def _named(value: object) -> list[str]:
@@ -113,7 +119,7 @@ def run(papers: Path, proofs: Path, only: set[str] | None = None, jobs: int = 1,
                 raise
     else:
         for t, claim in tasks:
-            claims.append(check_claim(claim, schemes_of(claim, t.schemes), proofs))
+            claims.append(entry(claim, t, proofs))
             progress.done(claim.paper)
     progress.close()
     claims.sort(key=lambda c: c["id"])

@@ -20,7 +20,7 @@ from dataclasses import replace
 import sympy
 
 from .. import exact
-from ..outcome import Outcome, published_rational, require, show
+from ..outcome import Note, Outcome, published_rational, require, show
 from ..scheme import index0, verify_mask, verify_width
 from ..transcription import Claim, SchemeEntry, TranscriptionError, expression
 from . import kind, point_smoothness, precision, reach
@@ -70,24 +70,20 @@ def compare_bspline(claim: Claim, scheme: SchemeEntry | None, certificate: dict)
     degree checked on the listed ones; ``erratum`` when a published symbol differs."""
     degrees = [int(n) for n in claim.options["degrees"]]
     require([int(s["degree"]) for s in certificate["splines"]] == degrees, "the certificate's degrees differ")
-    facts, differ, derived = [], [], []
+    differ, derived = [], []  # (degree, the published coefficients) where they differ; the coefficients
     for n, spline in zip(degrees, certificate["splines"]):
-        c = verify_two_scale(n, spline)
-        derived.append(c)
+        derived.append(verify_two_scale(n, spline))
         printed = published_coefficients(claim, n)
-        if printed != c:
-            differ.append(f"degree {n}: the published symbol gives {show(printed)}")
-        facts.append(f"N_{n}(x) = sum_k c_k N_{n}(2x - k) with c = {show(c)}")
-    note = "; ".join(facts) + " (exactly, and for no other c: the N_n(2x - k) are independent)"
+        if printed != derived[-1]:
+            differ.append((n, printed))
     if scheme is not None:
         mask = index0(scheme)
         require(len(degrees) == 1, "a bspline claim on a scheme names one degree")
         require(mask == derived[0], f"the mask of {scheme.key} is {show(mask)}, not the two-scale coefficients")
-        note += f"; the mask of the rules of {scheme.key} is c (up to a shift), so its limit function is N_{degrees[0]}"
     verdict = "erratum" if differ else "supported" if len(degrees) > 1 else "confirmed"
     published = f"{claim.published['factor']}*({claim.published['base']})^(n+1)"
-    return Outcome(verdict, published, show(derived if len(derived) > 1 else derived[0]), None, None,
-                   note + "." + (" " + "; ".join(differ) + "." if differ else ""))
+    return Outcome(verdict, published, show(derived if len(derived) > 1 else derived[0]), None, None, Note("bspline", {
+        "degrees": degrees, "coefficients": derived, "differ": differ, "scheme": scheme.key if scheme else None}))
 
 
 def stencil_sums(scheme: SchemeEntry) -> list[sympy.Expr]:
@@ -141,8 +137,7 @@ def compare_tradeoff(claim: Claim, schemes: dict[str, SchemeEntry], certificate:
                f"continuity {family.derived} -> {point.derived}")
     published = (f"precision {published_precision[0]} -> {published_precision[1]}; "
                  f"continuity C^{published_continuity[0]} -> C^{published_continuity[1]} at {scheme.parameter} = {show(at)}")
-    note = (f"Reproduction by refining samples (certificate of {entry['precision']}); the family's class "
-            f"({entry['max_continuity']}): {family.note} At {show(at)} ({entry['special_continuity']}): {point.note}")
+    note = Note("tradeoff", {**entry, "at": at, "family": family.note, "point": point.note})
     if equal:
         return Outcome("confirmed", published, derived, None, None, note)
     if not continuity_ok and "open" in (family.verdict, point.verdict):
@@ -162,14 +157,5 @@ def compare_column_indexing(claim: Claim, scheme: SchemeEntry, certificate: dict
     row = expression(claim.published["row"], {"a", "k", "i"}, f"{claim.id}: published.row")
     shift = sympy.expand(row - a * k - i)
     mask = index0(scheme)
-    if not shift.free_symbols:
-        return Outcome("confirmed", str(row), "a*k + i", None, None,
-                       f"Column k of M holds m_i in row a*k + i{'' if shift == 0 else f' + {shift}'}: the mask shifted by a rows.")
-    clash = next(((p, q) for p in range(len(mask)) for q in range(p + 1, len(mask))
-                  if sympy.expand(row.subs({a: scheme.arity, k: 0, i: p}) - row.subs({a: scheme.arity, k: 0, i: q})) == 0
-                  and sympy.expand(mask[p] - mask[q]) != 0), None)
-    why = (f"as printed, m_{clash[0]} = {show(mask[clash[0]])} and m_{clash[1]} = {show(mask[clash[1]])} of {scheme.key} "
-           f"would both be the entry M_({show(row.subs({a: scheme.arity, k: 0, i: clash[0]}))}, 0)"
-           if clash else f"row {row} - (a*k + i) is not a constant")
-    return Outcome("erratum", str(row), "a*k + i", None, None,
-                   f"Column k of M holds m_i in row a*k + i (P^(j+1)_n = sum_k m_(n-ak) P^j_k); {why}.")
+    note = Note("column_indexing", {"row": row, "shift": shift, "mask": mask, "arity": scheme.arity, "scheme": scheme.key})
+    return Outcome("erratum" if shift.free_symbols else "confirmed", str(row), "a*k + i", None, None, note)

@@ -19,16 +19,13 @@ from itertools import combinations
 import sympy
 
 from ..algebra import sparse
-from ..outcome import Outcome, decide_text, prose, require, show
+from ..outcome import Note, Outcome, decide_text, require, show
 from ..transcription import Claim, SchemeEntry, TranscriptionError, expression
 from . import kind, verified_once
 
 VARIABLES = ["alpha1", "alpha2", "alpha3", "M2", "M4", "T2", "T4", "A5", "A4", "A3", "A2", "A1", "A0"]
 G = {n: sympy.Symbol(n) for n in VARIABLES}
 SYMBOLS = set(VARIABLES) | {"R2", "R4", "alphai"}
-
-CASE_TEXT = {"ge3": ">= 3"}  # the cases of Theorems 1 and 2 as the notes say them
-
 
 def case_map(case: str) -> dict[sympy.Symbol, sympy.Expr]:
     a1, a2, a3 = G["alpha1"], G["alpha2"], G["alpha3"]
@@ -204,12 +201,8 @@ def compare(claim: Claim, scheme: SchemeEntry | None, certificate: dict) -> Outc
         used = next((k for k in range(1, degree + 1) if contains(equations[:k], difference)), None)
         if used is None:
             return decide_text(claim, False, printed, exact_value, "", f"S^({degree})(1) = {show(exact_value)}.")
-        names = ", ".join(["S(1) = 2"] + [f"S^({k})(1) = 0" for k in range(1, used)])
-        return decide_text(claim, False, printed, exact_value, "",
-                           f"Not an identity: the exact Leibniz value is S^({degree})(1) = {show(exact_value)}; the "
-                           f"printed line differs by {show(sympy.factor(difference))}, which vanishes given the "
-                           f"earlier lines ({names}) of the same system. The line silently uses them; as a line of "
-                           f"the system it is equivalent, so the proof stands.")
+        return decide_text(claim, False, printed, exact_value, "", Note("proof.identity", {
+            "degree": degree, "exact": exact_value, "difference": difference, "used": used}))
     if mode in ("lines", "equivalent"):
         printed = [polynomial(t, case, f"{where}.equations[{i}]") for i, t in enumerate(claim.published["equations"])]
         if mode == "lines":
@@ -224,14 +217,11 @@ def compare(claim: Claim, scheme: SchemeEntry | None, certificate: dict) -> Outc
                                       all(in_radical(equations, p) for p in printed))
         solved = [g for g in basis(equations) if g not in conditions]
         derived = [sympy.Eq(g, 0) for g in conditions + solved]
-        how = "the same ideal (equal reduced lex Groebner bases)" if same_ideal else "the same solution set (radicals)"
-        missing = [show(e) for e in equations if not in_radical(printed, e)]
-        extra = [show(p) for p in printed if not in_radical(equations, p)]
-        return decide_text(claim, same_variety, claim.published["equations"], derived,
-                      f"Equivalent to S(1) = 2, S^(n)(1) = 0 (n = 1..{degree}) for case i {CASE_TEXT.get(case, f'= {case}')}: {how}. "
-                      f"Conditions on a alone: {prose([sympy.Eq(c, 0) for c in conditions])}.",
-                      "Not equivalent to the system: " + (f"not implied by the printed conditions: {missing}; " if missing else "")
-                      + (f"printed but not implied by the system: {extra}" if extra else ""))
+        note = Note("proof.equivalent", {
+            "equal": same_variety, "degree": degree, "case": case, "same_ideal": same_ideal, "conditions": conditions,
+            "missing": [e for e in equations if not in_radical(printed, e)],
+            "extra": [p for p in printed if not in_radical(equations, p)]})
+        return decide_text(claim, same_variety, claim.published["equations"], derived, note, note)
     if mode == "line":
         n = int(claim.options["line"])
         printed = polynomial(str(claim.published["equation"]), case, f"{where}.equation")

@@ -19,7 +19,7 @@ from .. import exact
 from ..algebra import (check_solution, expr, polynomial, refinement_degree, ring, same, sigma_multiplicity, sparse, taylor,
                        zero_order)
 from ..expr import Node, ParseError, parse, to_sympy
-from ..outcome import Outcome, decide_text, prose, require, show
+from ..outcome import Note, Outcome, decide_text, require, show
 from ..scheme import base_expr, verify_symbol_mask  # noqa: F401  (base_expr: kinds/row_smoothness.py)
 from ..values import structured
 from ..transcription import Claim, SchemeEntry, TranscriptionError, expression
@@ -116,7 +116,7 @@ def _analyse_row(scheme: SchemeEntry, certificate: dict) -> dict:
     require(len(certificate["obstruction"]) == len(left) and
             all(same(sparse(c), r) for c, r in zip(certificate["obstruction"], left)), "the obstruction differs")
     if left:
-        result.update(solvable=False, obstruction=[sympy.factor(r) for r in left])
+        result.update(solvable=False, obstruction=left)
         return result
     bs = sympy.expand(b.subs(solution))
     d = derivatives(scheme, bs, 16)
@@ -212,18 +212,15 @@ def compare_row(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome
     part = str(claim.options.get("part", "symbol"))
     published = claim.published
     if part == "solvable":
-        derived = row["solvable"]
-        how = ("the equations left after solving are " + show([sympy.factor(e) for e in row.get("obstruction", [])])
-               if not derived else "solvable")
-        return decide_text(claim, bool(published["solvable"]) == derived, published["solvable"], derived,
-                      f"S(1) = 2, S^(k)(1) = 0 (k <= {row['target']}) for alpha_1..: {how}.",
-                      f"The system is {'solvable' if derived else 'not solvable'}: {how}.")
+        derived, equal = row["solvable"], bool(published["solvable"]) == row["solvable"]
+        note = Note("table_row.solvable", {"equal": equal, "solvable": derived, "target": row["target"],
+                                           "obstruction": row.get("obstruction", [])})
+        return decide_text(claim, equal, published["solvable"], derived, note, note)
     require(row["solvable"], "the row's system has no solution")
     if part in ("form", "alphas") and published.get("unreadable"):
         derived = row["b"] if part == "form" else [sympy.Eq(u, v) for u, v in sorted(row["alphas"].items(), key=str)]
         return Outcome("open", "unreadable in the source text", structured(derived), None, None,
-                       "The cell cannot be read in the source text; derived value (from S(1) = 2, S^(k)(1) = 0, "
-                       f"k = 1..{row['target']}): {prose(derived)}.")
+                       Note("table_row.unreadable", {"target": row["target"], "derived": derived}))
     if part == "form":
         symbols = {"z", *(f"alpha{k}" for k in range(1, row["order"] + 1))}
         value = expression(published["b"], symbols, f"{claim.id}: published.b")
@@ -248,21 +245,8 @@ def compare_row(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome
                            f"S(z) + S(-z) = {show(total)}.")
     if part == "reproduction":
         derived = row["degree"]
-        extra = ""
-        if scheme.family:
-            off = int(row["generation_offset"])
-            j_plus = "j" + (f" {'+' if off > 0 else '-'} {abs(off)}" if off else "")
-            extra = f" (valid for every j with {j_plus} >= {derived}, the generation degree being {j_plus})"
-        elif row["rises"]:
-            extra = "; it rises at " + ", ".join(f"{row['free'][0]} = {v} (degree {d})" for v, d in sorted(row["rises"].items()))
-        elif row["free"]:
-            extra = "; for no rational value of the free parameter does it rise"
-        free = ", ".join(map(str, row.get("free", [])))
-        note = (f"Reproduction degree {derived} " + (f"identically in the free parameters ({free})" if free
-                                                     else "(no free parameter)") + ": the order of S - 2 at z = 1 is "
-                f"{row['order_at_1'] + 1}" + (f", the generation degree {row['generation']}, direct refinement "
-                                               f"of x^e gives {row['refinement']}" if not scheme.family else "")
-                + extra + ". Convergence is not decided here.")
+        note = Note("table_row.reproduction", {"family": bool(scheme.family), **{k: row.get(k) for k in (
+            "degree", "generation_offset", "rises", "free", "order_at_1", "generation", "refinement")}})
         return decide_text(claim, int(published["degree"]) == derived, published["degree"], derived, note, note)
     # the generating function itself
     value, constant = _published_symbol(claim, scheme, row)
@@ -274,25 +258,15 @@ def compare_row(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome
         ratio = sympy.expand(sympy.powsimp(sympy.expand(ratio), force=True))
         equal = same(ratio, row["cofactor"])
         derived_text = _family_text(scheme, row["cofactor"])
-        info = (f"S = a_j(z) b(z) with b = {show(row['cofactor'])}; S(1) = {show(row['derivatives'][0])}, "
-                f"S'(1) = {show(row['derivatives'][1])} (centred, tau = 0), support [-j/2 - {row['order']}, "
-                f"j/2 + {row['order']}]")
-        note_diff = f"The printed generating function differs from {derived_text}: {info}."
-        if not equal and ratio.has(j) and any(t.has(Z**j) or t.has(Z**(j / 2)) for t in sympy.Add.make_args(ratio)):
-            note_diff += " The printed prefactor is not z^(-j/2) (a power of z with exponent in j remains)."
+        note = Note("table_row.family_symbol", {"equal": equal, "derived": derived_text, "ratio": ratio, "index": j,
+                                                **{k: row[k] for k in ("cofactor", "derivatives", "order")}})
         return Outcome("confirmed" if equal else "erratum", show(value), derived_text, sympy.latex(value),
-                       None, f"{info}." if equal else note_diff)
+                       None, note)
     s = row["symbol"]
     equal = same(value, s)
-    try:
-        pub_one = sympy.expand(sympy.together(value).subs(Z, 1))
-    except (TypeError, ValueError):
-        pub_one = None
-    info = (f"S(1) = {show(row['derivatives'][0])}, S'(1) = {show(row['derivatives'][1])}, support "
-            f"[{row['support'][0]}, {row['support'][1]}], {'symmetric' if row['symmetric'] else 'not symmetric'}")
-    differs = f"The printed generating function differs from the exact S ({info}); the printed one has S(1) = {show(pub_one)}."
-    outcome = decide_text(claim, equal, sympy.factor(value), sympy.factor(s), f"Exactly a(z) b(z) with the solved parameters; {info}.",
-                          differs)
+    note = Note("table_row.symbol", {"equal": equal, "printed": value,
+                                     **{k: row[k] for k in ("derivatives", "support", "symmetric")}})
+    outcome = decide_text(claim, equal, sympy.factor(value), sympy.factor(s), note, note)
     outcome = replace(outcome, extra={**outcome.extra, "published_text": claim.published["S"]})
     factor = None if equal else sympy.cancel(sympy.together(s / value))  # exact = factor * printed, if a number
     return replace(outcome, extra={**outcome.extra, "factor": structured(factor), "printed_constant": constant}) \
@@ -326,17 +300,15 @@ def compare_base(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcom
             "generation defect differs")
     values = {sympy.Symbol(f"A{k}"): v for k, v in enumerate(d)}
     symbols = {f"A{k}" for k in range(6)} | set(scheme.parameters)
-    failed = []
+    failed = []  # (the printed condition, lhs - rhs at the derivatives) where it does not vanish
     for i, text in enumerate(claim.published["conditions"]):
         lhs, rhs = _equation(text, symbols, f"{claim.id}: published.conditions[{i}]")
         if not same((lhs - rhs).subs(values), 0):
-            failed.append(f"{text}: {show(sympy.factor(sympy.expand((lhs - rhs).subs(values))))} != 0")
+            failed.append((text, sympy.expand((lhs - rhs).subs(values))))
     pub_gen = expression(claim.published["generation"], set(scheme.parameters), f"{claim.id}: published.generation")
     equal = same(pub_gen, generation) and not failed
-    shown = ", ".join(f"a^({k})(1) = {show(v)}" for k, v in enumerate(d))
-    outcome = decide_text(claim, equal, [pub_gen] + list(claim.published["conditions"]), [],
-                          f"Generation degree {show(generation)}; {shown}: every printed condition holds identically.",
-                          f"Generation degree {show(generation)}; {shown}. " + ("Failing: " + "; ".join(failed) if failed else ""))
+    note = Note("base_symbol", {"equal": equal, "generation": generation, "derivatives": d, "failed": failed})
+    outcome = decide_text(claim, equal, [pub_gen] + list(claim.published["conditions"]), [], note, note)
     at_one = [{"equation": [{"expr": f"a^({k})(1)", "tex": f"a^{{({k})}}(1)"}, structured(v)]} for k, v in enumerate(d)]
     return replace(outcome, derived=[structured(generation), *at_one])
 
@@ -382,20 +354,16 @@ def compare_lemma(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outco
     refined, _ = refinement(a, scheme.arity, tau)
     require(certificate["criterion"] == criterion and certificate["order"] == order, "criterion degree differs")
     require(certificate["refinement"] == refined and exact.q(certificate["tau"]) == tau, "refinement degree differs")
-    extra = ""
+    facts = {"example": scheme.key, "arity": scheme.arity, "symbol": a, "generation": generation,
+             "criterion": criterion, "order": order, "tau": tau, "refined": refined, "cited": claim.origin == "cited"}
     if lemma == "2":
-        plus = refinement(a, scheme.arity, sympy.Rational(1, 2))[0]
-        require(certificate["refinement_plus"] == plus, "refinement at tau = 1/2 differs")
-        extra = f"; refinement w.r.t. tau = +1/2 gives degree {plus}"
+        facts["plus"] = refinement(a, scheme.arity, sympy.Rational(1, 2))[0]
+        require(certificate["refinement_plus"] == facts["plus"], "refinement at tau = 1/2 differs")
     if lemma == "3":
-        primal = refinement(a, scheme.arity, sympy.Integer(0))[0]
-        require(certificate["refinement_primal"] == primal, "primal refinement differs")
-        extra = f"; with tau = 0 instead refinement gives {primal}"
+        facts["primal"] = refinement(a, scheme.arity, sympy.Integer(0))[0]
+        require(certificate["refinement_primal"] == facts["primal"], "primal refinement differs")
     agree = criterion == refined
-    note = (f"Example {scheme.key} (arity {scheme.arity}, symbol {show(a)}): generation degree {generation}, the "
-            f"lemma's algebraic test gives degree {criterion} (order {order}), direct one-step refinement of x^e "
-            f"w.r.t. the shift tau = {tau} gives {refined}{extra}."
-            + (" A cited theorem: shown on examples, not proved." if claim.origin == "cited" else ""))
+    note = Note("lemma", facts)
     # the cited lemma (a general statement) is supported by its instances; an example is one instance
     verdict = ("supported" if claim.origin == "cited" else "confirmed") if agree and claim.published["holds"] \
         else "refuted" if not agree else "open"

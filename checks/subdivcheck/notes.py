@@ -1,0 +1,184 @@
+"""The checker's notes: the sentences a verdict entry's ``note`` says, written from the facts a
+kind's check established (an ``outcome.Note``: a writer's name and its facts).
+
+A layer above the trusted core: the core decides the verdict and hands over the facts, the front end
+(``run.py``) calls :func:`written` on each entry; nothing here decides anything. A writer is
+registered under the name the kind gives (``@writes("name")``); the display normalisations a note
+shows (``sympy.factor`` of a residual, a printed value at ``z = 1``) are done here, for the reader.
+"""
+from __future__ import annotations
+
+from typing import Any, Callable
+
+import sympy
+
+from .outcome import Note, prose, show
+
+Writer = Callable[[dict[str, Any]], str]
+WRITERS: dict[str, Writer] = {}
+Z = sympy.Symbol("z")
+
+
+def writes(name: str) -> Callable[[Writer], Writer]:
+    """Register ``function`` as the writer of the notes named ``name``."""
+    def register(function: Writer) -> Writer:
+        if name in WRITERS:
+            raise RuntimeError(f"note writer {name!r} is registered twice")
+        WRITERS[name] = function
+        return function
+    return register
+
+
+def text(note: str | Note) -> str:
+    """A note as text: written by its writer from its facts, or already a sentence."""
+    return WRITERS[note.writer](note.facts) if isinstance(note, Note) else note
+
+
+def written(entry: dict) -> dict:
+    """The verdict entry with its note as text."""
+    return {**entry, "note": text(entry["note"])}
+
+
+# ------------------------------------------------------------------ Sun & Qi symbols (kinds/symbol.py)
+
+@writes("table_row.solvable")
+def _row_solvable(f: dict) -> str:
+    how = ("the equations left after solving are " + show([sympy.factor(e) for e in f["obstruction"]])
+           if not f["solvable"] else "solvable")
+    if f["equal"]:
+        return f"S(1) = 2, S^(k)(1) = 0 (k <= {f['target']}) for alpha_1..: {how}."
+    return f"The system is {'solvable' if f['solvable'] else 'not solvable'}: {how}."
+
+
+@writes("table_row.unreadable")
+def _row_unreadable(f: dict) -> str:
+    return ("The cell cannot be read in the source text; derived value (from S(1) = 2, S^(k)(1) = 0, "
+            f"k = 1..{f['target']}): {prose(f['derived'])}.")
+
+
+@writes("table_row.reproduction")
+def _row_reproduction(f: dict) -> str:
+    extra = ""
+    if f["family"]:
+        off = int(f["generation_offset"])
+        j_plus = "j" + (f" {'+' if off > 0 else '-'} {abs(off)}" if off else "")
+        extra = f" (valid for every j with {j_plus} >= {f['degree']}, the generation degree being {j_plus})"
+    elif f["rises"]:
+        extra = "; it rises at " + ", ".join(f"{f['free'][0]} = {v} (degree {d})" for v, d in sorted(f["rises"].items()))
+    elif f["free"]:
+        extra = "; for no rational value of the free parameter does it rise"
+    free = ", ".join(map(str, f["free"] or []))
+    return (f"Reproduction degree {f['degree']} " + (f"identically in the free parameters ({free})" if free
+                                                      else "(no free parameter)") + ": the order of S - 2 at z = 1 is "
+            f"{f['order_at_1'] + 1}" + (f", the generation degree {f['generation']}, direct refinement "
+                                         f"of x^e gives {f['refinement']}" if not f["family"] else "")
+            + extra + ". Convergence is not decided here.")
+
+
+@writes("table_row.family_symbol")
+def _row_family_symbol(f: dict) -> str:
+    d, j, ratio = f["derivatives"], f["index"], f["ratio"]
+    info = (f"S = a_j(z) b(z) with b = {show(f['cofactor'])}; S(1) = {show(d[0])}, "
+            f"S'(1) = {show(d[1])} (centred, tau = 0), support [-j/2 - {f['order']}, "
+            f"j/2 + {f['order']}]")
+    if f["equal"]:
+        return f"{info}."
+    note = f"The printed generating function differs from {f['derived']}: {info}."
+    if ratio.has(j) and any(t.has(Z**j) or t.has(Z**(j / 2)) for t in sympy.Add.make_args(ratio)):
+        note += " The printed prefactor is not z^(-j/2) (a power of z with exponent in j remains)."
+    return note
+
+
+@writes("table_row.symbol")
+def _row_symbol(f: dict) -> str:
+    d, support = f["derivatives"], f["support"]
+    info = (f"S(1) = {show(d[0])}, S'(1) = {show(d[1])}, support "
+            f"[{support[0]}, {support[1]}], {'symmetric' if f['symmetric'] else 'not symmetric'}")
+    if f["equal"]:
+        return f"Exactly a(z) b(z) with the solved parameters; {info}."
+    try:
+        pub_one = sympy.expand(sympy.together(f["printed"]).subs(Z, 1))
+    except (TypeError, ValueError):
+        pub_one = None
+    return f"The printed generating function differs from the exact S ({info}); the printed one has S(1) = {show(pub_one)}."
+
+
+@writes("base_symbol")
+def _base_symbol(f: dict) -> str:
+    shown = ", ".join(f"a^({k})(1) = {show(v)}" for k, v in enumerate(f["derivatives"]))
+    if f["equal"]:
+        return f"Generation degree {show(f['generation'])}; {shown}: every printed condition holds identically."
+    failed = [f"{text}: {show(sympy.factor(residual))} != 0" for text, residual in f["failed"]]
+    return f"Generation degree {show(f['generation'])}; {shown}. " + ("Failing: " + "; ".join(failed) if failed else "")
+
+
+@writes("lemma")
+def _lemma(f: dict) -> str:
+    extra = (f"; refinement w.r.t. tau = +1/2 gives degree {f['plus']}" if "plus" in f
+             else f"; with tau = 0 instead refinement gives {f['primal']}" if "primal" in f else "")
+    return (f"Example {f['example']} (arity {f['arity']}, symbol {show(f['symbol'])}): generation degree "
+            f"{f['generation']}, the lemma's algebraic test gives degree {f['criterion']} (order {f['order']}), direct "
+            f"one-step refinement of x^e w.r.t. the shift tau = {f['tau']} gives {f['refined']}{extra}."
+            + (" A cited theorem: shown on examples, not proved." if f["cited"] else ""))
+
+
+# ------------------------------------------------------------------ Sun & Qi Section 3 (kinds/proof.py)
+
+CASE_TEXT = {"ge3": ">= 3"}  # the cases of Theorems 1 and 2 as the notes say them
+
+
+@writes("proof.identity")
+def _proof_identity(f: dict) -> str:
+    names = ", ".join(["S(1) = 2"] + [f"S^({k})(1) = 0" for k in range(1, f["used"])])
+    return (f"Not an identity: the exact Leibniz value is S^({f['degree']})(1) = {show(f['exact'])}; the "
+            f"printed line differs by {show(sympy.factor(f['difference']))}, which vanishes given the "
+            f"earlier lines ({names}) of the same system. The line silently uses them; as a line of "
+            f"the system it is equivalent, so the proof stands.")
+
+
+@writes("proof.equivalent")
+def _proof_equivalent(f: dict) -> str:
+    if f["equal"]:
+        how = ("the same ideal (equal reduced lex Groebner bases)" if f["same_ideal"]
+               else "the same solution set (radicals)")
+        case = CASE_TEXT.get(f["case"], f"= {f['case']}")
+        return (f"Equivalent to S(1) = 2, S^(n)(1) = 0 (n = 1..{f['degree']}) for case i {case}: {how}. "
+                f"Conditions on a alone: {prose([sympy.Eq(c, 0) for c in f['conditions']])}.")
+    missing, extra = [show(e) for e in f["missing"]], [show(p) for p in f["extra"]]
+    return ("Not equivalent to the system: " + (f"not implied by the printed conditions: {missing}; " if missing else "")
+            + (f"printed but not implied by the system: {extra}" if extra else ""))
+
+
+# ------------------------------------------------------------------ background statements (kinds/background.py)
+
+@writes("bspline")
+def _bspline(f: dict) -> str:
+    facts = [f"N_{n}(x) = sum_k c_k N_{n}(2x - k) with c = {show(c)}" for n, c in zip(f["degrees"], f["coefficients"])]
+    note = "; ".join(facts) + " (exactly, and for no other c: the N_n(2x - k) are independent)"
+    if f["scheme"] is not None:
+        note += f"; the mask of the rules of {f['scheme']} is c (up to a shift), so its limit function is N_{f['degrees'][0]}"
+    differ = [f"degree {n}: the published symbol gives {show(printed)}" for n, printed in f["differ"]]
+    return note + "." + (" " + "; ".join(differ) + "." if differ else "")
+
+
+@writes("tradeoff")
+def _tradeoff(f: dict) -> str:
+    return (f"Reproduction by refining samples (certificate of {f['precision']}); the family's class "
+            f"({f['max_continuity']}): {text(f['family'])} At {show(f['at'])} ({f['special_continuity']}): "
+            f"{text(f['point'])}")
+
+
+@writes("column_indexing")
+def _column_indexing(f: dict) -> str:
+    """Why a row index that is not ``a*k + i`` plus a constant is wrong: the first two mask entries
+    it puts in one row (a reader's explanation, not a check: the verdict rests on the constant)."""
+    row, shift, mask = f["row"], f["shift"], f["mask"]
+    if not shift.free_symbols:
+        return f"Column k of M holds m_i in row a*k + i{'' if shift == 0 else f' + {shift}'}: the mask shifted by a rows."
+    a, k, i = sympy.symbols("a k i")
+    at = lambda p: row.subs({a: f["arity"], k: 0, i: p})  # noqa: E731  (the row of m_p in column 0)
+    clash = next(((p, q) for p in range(len(mask)) for q in range(p + 1, len(mask))
+                  if sympy.expand(at(p) - at(q)) == 0 and sympy.expand(mask[p] - mask[q]) != 0), None)
+    why = (f"as printed, m_{clash[0]} = {show(mask[clash[0]])} and m_{clash[1]} = {show(mask[clash[1]])} of {f['scheme']} "
+           f"would both be the entry M_({show(at(clash[0]))}, 0)" if clash else f"row {row} - (a*k + i) is not a constant")
+    return f"Column k of M holds m_i in row a*k + i (P^(j+1)_n = sum_k m_(n-ak) P^j_k); {why}."
