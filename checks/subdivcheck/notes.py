@@ -182,3 +182,68 @@ def _column_indexing(f: dict) -> str:
     why = (f"as printed, m_{clash[0]} = {show(mask[clash[0]])} and m_{clash[1]} = {show(mask[clash[1]])} of {f['scheme']} "
            f"would both be the entry M_({show(at(clash[0]))}, 0)" if clash else f"row {row} - (a*k + i) is not a constant")
     return f"Column k of M holds m_i in row a*k + i (P^(j+1)_n = sum_k m_(n-ak) P^j_k); {why}."
+
+
+# ------------------------------------------------------------------ Huang's construction (kinds/construction.py)
+
+@writes("construction.sequence")
+def _construction_sequence(f: dict) -> str:
+    k, derived, printed, factor, scale = f["index"], f["derived"], f["printed"], f["factor"], f["scale"]
+    note = (f"m^({k}) derived by the recurrence from the template" + (f" after {', '.join(f['eliminated'])}"
+            f" were substituted" if k else "") + f"; {len(derived)} entries, shown as {scale} x [...].")
+    if f["equal"]:
+        return note
+    diff = []
+    if factor != scale and len(printed) == len(derived) and all(
+            sympy.expand(scale * p - d) == 0 for p, d in zip(printed, derived)):
+        diff.append(f"the printed entries are m^({k})/{scale} but the prefactor is printed as {factor}")
+    if len(printed) != len(derived):
+        diff.append(f"{len(printed)} entries printed for {len(derived)}")
+    else:
+        wrong = [i for i, (p, d) in enumerate(zip(printed, derived)) if sympy.expand(factor * p - d) != 0]
+        if wrong and not diff:
+            diff.append("entries " + ", ".join(f"{i + 1} (printed {show(printed[i])}, derived "
+                                               f"{show(sympy.expand(derived[i] / factor))})" for i in wrong))
+    return note + " Differs: " + "; ".join(diff) + "."
+
+
+@writes("construction.at")
+def _construction_at(f: dict) -> str:
+    free, solved = f["free"], f["solved"]
+    if f["equal"]:
+        return (f"The a_5 step gives {free} = {solved}; the family at {solved} equals the fully solved "
+                f"coefficients ({'consistent' if f['consistent'] else 'INCONSISTENT'}).")
+    wrong = [f"{f['unknowns'][i]}: printed {show(p)}, exact {show(d)}"
+             for i, (p, d) in enumerate(zip(f["printed"], f["final"])) if p != d]
+    return (f"At {free} = {solved}: " + "; ".join(wrong) + f". The family at {solved} and the fully "
+            f"solved construction agree ({'consistent' if f['consistent'] else 'inconsistent'}) on the exact values.")
+
+
+@writes("construction.last")
+def _construction_last(f: dict) -> str:
+    return (f"The class sums of m^({f['last']}) minus 1 are {show(f['sums'])}: no unknown is left and "
+            f"(**) fails, so sigma does not divide it once more.")
+
+
+@writes("construction.condition")
+def _construction_condition(f: dict) -> str:
+    return (f"At every step, once (**) holds the recurrence leaves a zero remainder (sigma divides "
+            f"a m^(k)); before it is imposed the remainder is {'never' if f['necessary'] else 'not always'} "
+            f"zero" + (", so (**) is also necessary." if f["necessary"] else "."))
+
+
+@writes("construction.recurrence")
+def _construction_recurrence(f: dict) -> str:
+    return (f"a m^(k)(z) = sigma_a(z) m^(k+1)(z) for every step with both sequences written from index "
+            f"0, so the printed recurrence holds with the same index i on both sides. Read with the "
+            f"fixed labels of the line before it (a z^(a-1) m^(k)(z) = m^(k+1)(z) sigma_a(z)), the left "
+            f"side would be a m_(i-a+1)^(k) (shift a - 1 = {f['arity'] - 1}): the step drops z^(a-1), exactly the "
+            f"relabelling that Remark 1 calls Romani's error; it is harmless, since Definition 4 writes "
+            f"every mask from index 0.")
+
+
+@writes("construction.dk")
+def _construction_dk(f: dict) -> str:
+    return (f"For k = 0..{f['after'] - 1} (family) and k = {f['last']} at the final value, "
+            f"Huang's d_k(z) written from index 0 equals m^(k+1)(z)/{f['arity']} entry for entry "
+            f"(d_k = a^k z^((a-1)(k+1)) m / sigma^(k+1) differs from it only by the power of z).")

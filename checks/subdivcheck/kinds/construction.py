@@ -13,7 +13,7 @@ import sympy
 
 from .. import exact
 from ..algebra import sigma, sparse
-from ..outcome import Outcome, decide, require, show
+from ..outcome import Note, Outcome, decide, require, show
 from ..transcription import Claim, SchemeEntry, TranscriptionError, expression
 from . import kind, verified_once
 
@@ -191,21 +191,8 @@ def compare(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome:
         equal = len(printed) == len(derived) and all(sympy.expand(factor * p - d) == 0 for p, d in zip(printed, derived))
         scale = sympy.Integer(a) ** k if any(d.free_symbols for d in derived) else sympy.Integer(1)
         shown = [sympy.expand(d / scale) for d in derived]
-        note = (f"m^({k}) derived by the recurrence from the template" + (f" after {', '.join(r['eliminate'][:k])}"
-                f" were substituted" if k else "") + f"; {len(derived)} entries, shown as {scale} x [...].")
-        if not equal:
-            diff = []
-            if factor != scale and len(printed) == len(derived) and all(
-                    sympy.expand(scale * p - d) == 0 for p, d in zip(printed, derived)):
-                diff.append(f"the printed entries are m^({k})/{scale} but the prefactor is printed as {factor}")
-            if len(printed) != len(derived):
-                diff.append(f"{len(printed)} entries printed for {len(derived)}")
-            else:
-                wrong = [i for i, (p, d) in enumerate(zip(printed, derived)) if sympy.expand(factor * p - d) != 0]
-                if wrong and not diff:
-                    diff.append("entries " + ", ".join(f"{i + 1} (printed {show(printed[i])}, derived "
-                                                       f"{show(sympy.expand(derived[i] / factor))})" for i in wrong))
-            note += " Differs: " + "; ".join(diff) + "."
+        note = Note("construction.sequence", {"equal": equal, "index": k, "eliminated": r["eliminate"][:k],
+                                              "derived": derived, "printed": printed, "factor": factor, "scale": scale})
         return decide(claim, equal, [factor, printed], [scale, shown], note, note)
     if item == "solve":
         unknown = str(claim.options["unknown"])
@@ -233,28 +220,20 @@ def compare(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome:
         at_family = [sympy.expand(c.subs(r["mu"], value)) for c in r["coefficients"]]
         consistent = at_family == r["final"]
         equal = value == solved and printed == r["final"]
-        wrong = [f"{r['unknowns'][i]}: printed {show(p)}, exact {show(d)}"
-                 for i, (p, d) in enumerate(zip(printed, r["final"])) if p != d]
-        return decide(claim, equal, [value, printed], [solved, r["final"]],
-                      f"The a_5 step gives {r['free']} = {solved}; the family at {solved} equals the fully solved "
-                      f"coefficients ({'consistent' if consistent else 'INCONSISTENT'}).",
-                      f"At {r['free']} = {solved}: " + "; ".join(wrong) + f". The family at {solved} and the fully "
-                      f"solved construction agree ({'consistent' if consistent else 'inconsistent'}) on the exact values.")
+        note = Note("construction.at", {"equal": equal, "free": r["free"], "solved": solved, "consistent": consistent,
+                                        "unknowns": r["unknowns"], "printed": printed, "final": r["final"]})
+        return decide(claim, equal, [value, printed], [solved, r["final"]], note, note)
     if item == "last":
         derived = len(r["steps"]) if any(s != 0 for s in r["final_sums"]) else len(r["steps"]) + 1
         published = int(claim.published["last"])
         return decide(claim, published == derived, sympy.Integer(published), sympy.Integer(derived),
-                      f"The class sums of m^({derived}) minus 1 are {show(r['final_sums'])}: no unknown is left and "
-                      f"(**) fails, so sigma does not divide it once more.",
+                      Note("construction.last", {"last": derived, "sums": r["final_sums"]}),
                       f"The last sequence that can be derived is m^({derived}).")
     if item == "condition":
         sufficient = all(all(v == 0 for v in s["remainder"]) for s in r["steps"])
         necessary = all(any(v != 0 for v in s["remainder_before"]) for s in r["steps"])
         return decide(claim, bool(claim.published["sufficient"]) == sufficient, bool(claim.published["sufficient"]),
-                      sufficient,
-                      f"At every step, once (**) holds the recurrence leaves a zero remainder (sigma divides "
-                      f"a m^(k)); before it is imposed the remainder is {'never' if necessary else 'not always'} "
-                      f"zero" + (", so (**) is also necessary." if necessary else "."),
+                      sufficient, Note("construction.condition", {"necessary": necessary}),
                       "Condition (**) does not make the division exact at every step.")
     if item == "recurrence":
         identities = []
@@ -267,20 +246,12 @@ def compare(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome:
         derived = 0 if all(identities) else None
         published = int(claim.published["shift"])
         return decide(claim, derived == published, sympy.Integer(published),
-                      sympy.Integer(0) if derived == 0 else sympy.nan,
-                      f"a m^(k)(z) = sigma_a(z) m^(k+1)(z) for every step with both sequences written from index "
-                      f"0, so the printed recurrence holds with the same index i on both sides. Read with the "
-                      f"fixed labels of the line before it (a z^(a-1) m^(k)(z) = m^(k+1)(z) sigma_a(z)), the left "
-                      f"side would be a m_(i-a+1)^(k) (shift a - 1 = {a - 1}): the step drops z^(a-1), exactly the "
-                      f"relabelling that Remark 1 calls Romani's error; it is harmless, since Definition 4 writes "
-                      f"every mask from index 0.",
+                      sympy.Integer(0) if derived == 0 else sympy.nan, Note("construction.recurrence", {"arity": a}),
                       "The sequences do not satisfy the printed recurrence.")
     if item == "dk":
         divisor = expression(claim.published["divisor"], {"a"}, f"{where}.divisor").subs(sympy.Symbol("a"), a)
         holds = all(r["relations"])
         return decide(claim, holds and divisor == a, divisor, sympy.Integer(a) if holds else sympy.nan,
-                      f"For k = 0..{r['after'] - 1} (family) and k = {len(r['steps']) - 1} at the final value, "
-                      f"Huang's d_k(z) written from index 0 equals m^(k+1)(z)/{a} entry for entry "
-                      f"(d_k = a^k z^((a-1)(k+1)) m / sigma^(k+1) differs from it only by the power of z).",
+                      Note("construction.dk", {"after": r["after"], "last": len(r["steps"]) - 1, "arity": a}),
                       "d_k is not m^(k+1)/a.")
     raise TranscriptionError(f"{claim.id}: unknown construction item {item!r}")
