@@ -22,7 +22,7 @@ import sympy
 
 import flint
 
-from . import exact, perturbation
+from . import exact, perturbation, values
 from .difference import difference, divide, mask_polys, require
 from .exact import Algebraic, CertificateError
 from .kinds import criterion, point_smoothness, smoothness
@@ -258,7 +258,7 @@ def _extremal(scheme: SchemeEntry, entry: dict, n: int) -> dict[str, Any]:
     if f.degree() == 1:  # a rational eigenvalue
         return {"holder": (value, value, True), "holder_algebraic": f"-log_{scheme.arity}({-sign * f.coeffs()[0]}){per}"}
     text = (f"-log_{scheme.arity}({'x' if sign > 0 else '-x'}){per}"
-            + f", x the root of {smoothness.integer_text(f, 'x', '^')} in [{lo}, {hi}]")
+            + f", x the root of {values.integer_text(f, 'x', '^')} in [{lo}, {hi}]")
     return {"holder": (value, value, True), "holder_algebraic": text}
 
 

@@ -191,6 +191,19 @@ class Algebraic:
     def rational(self) -> flint.fmpq | None:
         return -self.poly.coeffs()[0] if self.poly.degree() == 1 else None
 
+    def enclosure(self, digits: int) -> tuple[flint.fmpq, flint.fmpq]:
+        """A rational interval of width at most ``10^-digits`` around it: bisection of the isolating
+        interval by the sign of ``poly`` (a point where it vanishes is returned twice)."""
+        if self.rational is not None:
+            return self.rational, self.rational
+        lo, hi = self.lo, self.hi
+        while hi - lo > flint.fmpq(1, 10**digits):
+            mid = (lo + hi) / 2
+            if self.poly(mid) == 0:
+                return mid, mid
+            lo, hi = (lo, mid) if sign(self.poly(lo)) != sign(self.poly(mid)) else (mid, hi)
+        return lo, hi
+
     def sympy(self) -> sympy.Expr:
         """Its exact value: a rational; for ``x^2 + b x + c`` the root ``(-b +- sqrt(b^2 - 4c)) / 2``,
         the larger exactly when the interval starts beyond the midpoint ``-b/2`` or between both

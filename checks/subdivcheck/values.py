@@ -17,9 +17,13 @@ written so that a reader, the report among them, typesets them without parsing t
 """
 from __future__ import annotations
 
+from fractions import Fraction
 from typing import Any
 
+import flint
 import sympy
+
+from .exact import Algebraic, fq
 
 
 def structured(value: Any, name: str = "x") -> Any:
@@ -66,19 +70,38 @@ def _intervals(s: sympy.Set, name: str) -> list[dict[str, Any]]:
     raise TypeError(f"no structured form for the set {s}")
 
 
-def end(value: sympy.Expr, closed: bool, name: str = "x") -> dict[str, Any]:
-    """An interval end ``{"exact", "decimal", "closed"}`` as in the ``truth`` field: a rational,
-    the root of its integer minimal polynomial in an isolating rational interval, or infinite."""
-    if value in (sympy.oo, -sympy.oo):
-        return {"exact": "oo" if value > 0 else "-oo", "decimal": "inf" if value > 0 else "-inf",
-                "closed": False}
-    decimal = f"{float(sympy.N(value, 30)):.10g}"
-    if value.is_Rational:
-        return {"exact": str(value), "decimal": decimal, "closed": closed,
-                "poly": [-int(value.p), int(value.q)], "interval": [str(value), str(value)]}
-    x = sympy.Symbol(name)
-    minimal = sympy.Poly(sympy.minimal_polynomial(value, x), x)
-    lo, hi = next((a, b) for (a, b), _ in minimal.intervals() if a <= value <= b)
-    text = sympy.sstr(minimal.as_expr(), order="lex").replace("**", "^")
-    return {"exact": f"the root of {text} in [{lo}, {hi}]", "decimal": decimal, "closed": closed,
-            "poly": [int(c) for c in reversed(minimal.all_coeffs())], "interval": [str(lo), str(hi)]}
+def end(value: Any, closed: bool, name: str = "x", sign: int = 0) -> dict[str, Any]:
+    """An interval end ``{"exact", "decimal", "closed"}`` as in the ``truth`` field: infinite (``None``,
+    then ``sign`` says which, or ``-oo``/``oo``), a rational, or a real algebraic number (an
+    ``exact.Algebraic``, or a sympy number: its integer minimal polynomial and the isolating interval
+    sympy gives) as the root of its integer minimal polynomial in an isolating rational interval."""
+    if value is None or value in (sympy.oo, -sympy.oo):
+        up = sign > 0 if value is None else bool(value > 0)
+        return {"exact": "oo" if up else "-oo", "decimal": "inf" if up else "-inf", "closed": False}
+    if isinstance(value, Algebraic) and value.rational is not None:
+        value = value.rational
+    if not isinstance(value, Algebraic):
+        value = sympy.Rational(str(value)) if isinstance(value, (Fraction, flint.fmpq)) else sympy.sympify(value)
+        if value.is_Rational:
+            return {"exact": str(value), "decimal": f"{float(value):.10g}", "closed": closed,
+                    "poly": [-int(value.p), int(value.q)], "interval": [str(value), str(value)]}
+        x = sympy.Symbol(name)
+        minimal = sympy.Poly(sympy.minimal_polynomial(value, x), x)
+        lo, hi = next((a, b) for (a, b), _ in minimal.intervals() if a <= value <= b)
+        value = Algebraic(flint.fmpq_poly([fq(c) for c in reversed(minimal.monic().all_coeffs())]), fq(lo), fq(hi))
+    lo, hi = value.enclosure(16)
+    return {"exact": f"the root of {integer_text(value.poly, name, '^')} in [{value.lo}, {value.hi}]",
+            "decimal": f"{float((lo + hi) / 2):.10g}", "closed": closed,
+            "poly": [int(c) for c in value.poly.numer().coeffs()], "interval": [str(value.lo), str(value.hi)]}
+
+
+def integer_text(poly: flint.fmpq_poly, name: str, power: str) -> str:
+    """The primitive integer multiple of ``poly`` as text, highest power first (``32*t^3 + 4*t - 1``
+    with ``power`` ``"^"``)."""
+    terms = [(k, int(c)) for k, c in enumerate(poly.numer().coeffs()) if c != 0][::-1]
+    text = ""
+    for k, c in terms:
+        monomial = "" if k == 0 else name if k == 1 else f"{name}{power}{k}"
+        body = str(abs(c)) if not monomial else monomial if abs(c) == 1 else f"{abs(c)}*{monomial}"
+        text += ("-" if c < 0 else "") + body if not text else (" - " if c < 0 else " + ") + body
+    return text

@@ -33,6 +33,7 @@ from ..exact import Algebraic, CertificateError, fq
 from ..expr import Node, ParseError, rational, to_sympy
 from ..local import at_parameter, identical_charpoly
 from ..outcome import Outcome, equals_algebraic, show
+from ..values import end, integer_text
 from ..transcription import Claim, SchemeEntry
 from . import kind, verified_once
 from .criterion import parse_set, set_tex
@@ -189,15 +190,7 @@ class Number:
 
     def enclosure(self, digits: int) -> tuple[Fraction, Fraction]:
         if isinstance(self.value, Algebraic):
-            a = self.value
-            if a.rational is not None:
-                return _frac(a.rational), _frac(a.rational)
-            lo, hi = a.lo, a.hi
-            while hi - lo > flint.fmpq(1, 10**digits):
-                mid = (lo + hi) / 2
-                if a.poly(mid) == 0:
-                    return _frac(mid), _frac(mid)
-                lo, hi = (lo, mid) if exact.sign(a.poly(lo)) != exact.sign(a.poly(mid)) else (mid, hi)
+            lo, hi = self.value.enclosure(digits)
             return _frac(lo), _frac(hi)
         if self.value.is_Rational:
             r = Fraction(int(self.value.p), int(self.value.q))
@@ -482,23 +475,6 @@ def _number(value: Fraction | Algebraic) -> Number:
     return Number(sympy.Rational(value.numerator, value.denominator)) if isinstance(value, Fraction) else Number(value)
 
 
-def _end_json(end: End, sign: int, name: str) -> dict:
-    """An end as ``{"exact", "decimal", "closed"}`` (checks/FORMAT.md, "Exact smoothness sets")."""
-    value, closed = end
-    if value is None:
-        return {"exact": "oo" if sign > 0 else "-oo", "decimal": "inf" if sign > 0 else "-inf", "closed": False}
-    if isinstance(value, Algebraic) and value.rational is not None:
-        value = _frac(value.rational)
-    if isinstance(value, Fraction):
-        return {"exact": str(value), "decimal": f"{float(value):.10g}", "closed": closed,
-                "poly": [-value.numerator, value.denominator], "interval": [str(value), str(value)]}
-    lo, hi = Number(value).enclosure(16)
-    text = integer_text(value.poly, name, "^")
-    return {"exact": f"the root of {text} in [{value.lo}, {value.hi}]", "decimal": f"{float((lo + hi) / 2):.10g}",
-            "closed": closed, "poly": [int(c) for c in value.poly.numer().coeffs()],
-            "interval": [str(value.lo), str(value.hi)]}
-
-
 def failing_cells(facts: dict, necessary: bool) -> list[tuple[Algebraic | None, Algebraic | None]]:
     """The refuted cells of the level where its criterion is known to be necessary, else none."""
     return [(lo, hi) for lo, hi, _, _ in facts["refuted"]] if necessary and facts["difference"] is not None else []
@@ -538,20 +514,8 @@ def truth(facts: dict, parts: list[tuple[Fraction, Fraction]], name: str, necess
     if previous[0] is not None or previous[1]:
         undecided.append(((previous[0], not previous[1]), (None, False)))
     return {"level": k, "parameter": name,
-            **{key: [{"lo": _end_json(lo, -1, name), "hi": _end_json(hi, 1, name)} for lo, hi in intervals]
+            **{key: [{"lo": end(*lo, name, -1), "hi": end(*hi, name, 1)} for lo, hi in intervals]
                for key, intervals in (("holds", holds), ("fails", fails), ("undecided", undecided))}}
-
-
-def integer_text(poly: flint.fmpq_poly, name: str, power: str) -> str:
-    """The primitive integer multiple of ``poly`` as text, highest power first (``32*t^3 + 4*t - 1``
-    with ``power`` ``"^"``)."""
-    terms = [(k, int(c)) for k, c in enumerate(poly.numer().coeffs()) if c != 0][::-1]
-    text = ""
-    for k, c in terms:
-        monomial = "" if k == 0 else name if k == 1 else f"{name}{power}{k}"
-        body = str(abs(c)) if not monomial else monomial if abs(c) == 1 else f"{abs(c)}*{monomial}"
-        text += ("-" if c < 0 else "") + body if not text else (" - " if c < 0 else " + ") + body
-    return text
 
 
 def _approx(value: Algebraic | None, sign: int, name: str = "t") -> str:
