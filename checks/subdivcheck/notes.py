@@ -247,3 +247,36 @@ def _construction_dk(f: dict) -> str:
     return (f"For k = 0..{f['after'] - 1} (family) and k = {f['last']} at the final value, "
             f"Huang's d_k(z) written from index 0 equals m^(k+1)(z)/{f['arity']} entry for entry "
             f"(d_k = a^k z^((a-1)(k+1)) m / sigma^(k+1) differs from it only by the power of z).")
+
+
+# ------------------------------------------------------------------ Huang's difference schemes (kinds/difference.py)
+
+@writes("spectral_relation")
+def _spectral_relation(f: dict) -> str:
+    blocks: dict = {}
+    for r in f["results"]:
+        blocks.setdefault(r["value"], {}).setdefault((r["order"], r["mark"]), []).append(r["k"])
+    where = "; ".join(
+        ("generic" if value is None else f"at {f['parameter']} = {value}") + ": " + ", ".join(
+            f"{mark} (order {order}) k = 0..{max(ks)}" for (order, mark), ks in block.items())
+        for value, block in blocks.items())
+    return (f"For every local matrix and every k with sigma^(k+1) | m ({where}): D_k, the local matrix "
+            f"of Huang's d_k on the first N-k-1 offsets of the window (forward differences), is an "
+            f"invariant window of d_k; Delta M = a^-k D_k Delta and chi_M(x) = prod_(i<=k)(x - a^-i) "
+            f"a^(-k(N-k-1)) chi_D(a^k x) hold exactly over QQ[{f['parameter']}]; so spectrum(M) = "
+            f"{{1, ..., 1/a^k}} + a^-k spectrum(D_k), and rho(D_k) < 1 iff the eigenvalue structure "
+            f"of Section 2.1 holds.")
+
+
+@writes("rules")
+def _rules(f: dict) -> str:
+    a, printed, residues = f["arity"], f["printed"], f["residues"]
+    missing = sorted(set(range(a)) - set(printed))
+    repeated = sorted({r for r in printed if printed.count(r) > 1})
+    return (f"The printed rules give the residues {printed} mod {a}: "
+            + (f"{', '.join(f'{a}i+{r}' for r in repeated)} twice, " if repeated else "")
+            + (f"{', '.join(f'{a}i+{r}' for r in missing)} never; " if missing else "")
+            + f"with the corrected left-hand sides ({residues}) the rule set is "
+            + ("symmetric (m_n = m_-n: the third rule is the mirror image of the second), " if f["symmetric"] else "")
+            + f"and reproduces polynomials of degree {f['degree']}, so the third rule is P_(3i+2) (typo in the "
+            f"left-hand side).")

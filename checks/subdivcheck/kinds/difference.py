@@ -21,7 +21,7 @@ from ..algebra import analyse, refinement_degree, symbol
 from ..difference import divide, mask_polys, transition_matrices
 from ..exact import CertificateError
 from ..local import at, entries, huang_orders, is_invariant, polys, verify_charpoly, window
-from ..outcome import Outcome, decide, require, show
+from ..outcome import Note, Outcome, decide, require, show
 from ..scheme import verify_mask, width
 from ..transcription import Claim, SchemeEntry, TranscriptionError, expression, formula
 from ..values import structured
@@ -181,13 +181,6 @@ def compare_spectrum(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Ou
     equivalent = all(r["holds"] for r in results)
     published_equivalent = bool(claim.published["equivalent"])
     derived_forms = [sympy.Symbol("N") - sympy.Symbol("k") - 1 - i for i in range(len(orders))]
-    blocks: dict = {}
-    for r in results:
-        blocks.setdefault(r["value"], {}).setdefault((r["order"], r["mark"]), []).append(r["k"])
-    where = "; ".join(
-        ("generic" if value is None else f"at {scheme.parameter} = {value}") + ": " + ", ".join(
-            f"{mark} (order {order}) k = 0..{max(ks)}" for (order, mark), ks in block.items())
-        for value, block in blocks.items())
     if equivalent != published_equivalent:
         failing = [r for r in results if not r["holds"]]
         note = ("The spectral relation fails: " + ", ".join(
@@ -195,12 +188,7 @@ def compare_spectrum(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Ou
         return Outcome("refuted", show([*forms, published_equivalent]), show([*derived_forms, equivalent]),
                        None, None, note, {"counterexample": note} if failing else {})
     return decide(claim, orders_equal, [*forms, sympy.true], [*derived_forms, sympy.true],
-                  f"For every local matrix and every k with sigma^(k+1) | m ({where}): D_k, the local matrix "
-                  f"of Huang's d_k on the first N-k-1 offsets of the window (forward differences), is an "
-                  f"invariant window of d_k; Delta M = a^-k D_k Delta and chi_M(x) = prod_(i<=k)(x - a^-i) "
-                  f"a^(-k(N-k-1)) chi_D(a^k x) hold exactly over QQ[{scheme.parameter}]; so spectrum(M) = "
-                  f"{{1, ..., 1/a^k}} + a^-k spectrum(D_k), and rho(D_k) < 1 iff the eigenvalue structure "
-                  f"of Section 2.1 holds.",
+                  Note("spectral_relation", {"results": results, "parameter": scheme.parameter}),
                   f"The orders of D_k are {show(derived_forms)}, not the printed ones.")
 
 
@@ -363,15 +351,7 @@ def compare_rules(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outco
     printed = sorted(int(r) % a for r in raw)
     valid = residues == list(range(a)) and symmetric and generic >= 1
     equal = printed == residues
-    missing = sorted(set(range(a)) - set(printed))
-    repeated = sorted({r for r in printed if printed.count(r) > 1})
-    return decide(claim, equal and valid, printed, residues,
-                  "Every residue class mod a has exactly one rule.",
-                  f"The printed rules give the residues {printed} mod {a}: "
-                  + (f"{', '.join(f'{a}i+{r}' for r in repeated)} twice, " if repeated else "")
-                  + (f"{', '.join(f'{a}i+{r}' for r in missing)} never; " if missing else "")
-                  + f"with the corrected left-hand sides ({residues}) the rule set is "
-                  + ("symmetric (m_n = m_-n: the third rule is the mirror image of the second), " if symmetric else "")
-                  + f"and reproduces polynomials of degree {generic}, so the third rule is P_(3i+2) (typo in the "
-                  f"left-hand side).")
+    return decide(claim, equal and valid, printed, residues, "Every residue class mod a has exactly one rule.",
+                  Note("rules", {"printed": printed, "residues": residues, "arity": a, "symmetric": symmetric,
+                                 "degree": generic}))
 
