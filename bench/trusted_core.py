@@ -47,7 +47,7 @@ def main() -> int:
     for name, lines in sorted(rows.items(), key=lambda kv: -kv[1]):
         print(f"{lines:6d}  {name}")
     print(f"{result['trusted_lines']:6d}  trusted core: import closure of subdivcheck.verdicts ({len(rows)} modules)")
-    print(f"{result['outside_lines']:6d}  outside it (report, command line): {', '.join(outside)}")
+    print(f"{result['outside_lines']:6d}  outside it (report, notes, front ends): {', '.join(outside)}")
     for name, calls in sorted(solvers.items()):
         print(f"solver calls in {name}: {', '.join(calls)}")
     return 0
