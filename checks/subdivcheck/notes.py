@@ -280,3 +280,49 @@ def _rules(f: dict) -> str:
             + ("symmetric (m_n = m_-n: the third rule is the mirror image of the second), " if f["symmetric"] else "")
             + f"and reproduces polynomials of degree {f['degree']}, so the third rule is P_(3i+2) (typo in the "
             f"left-hand side).")
+
+
+# ------------------------------------------------------------------ Huang's criterion and continuity at a point
+
+@writes("criterion")
+def _criterion(f: dict) -> str:
+    how = (f"{f['candidates']} candidate endpoints (circle crossings), {f['cells']} cells, each "
+           f"decided by Schur-Cohn at a rational sample" if f["candidates"] is not None
+           else f"{f['points']} isolated parameter values decided exactly")
+    if f["equal"]:
+        return f"Step 4 at level {f['level']}: {how}; endpoints compared exactly."
+    return f"Step 4 at level {f['level']} holds exactly on {prose(f['set'])}, not on the printed set ({how})."
+
+
+@writes("step4")
+def _step4(f: dict) -> str:
+    note = (f"At j = {f['level']} (k = {f['k']}, a = {f['arity']}) Step 4 with the bound 1/a^k = {f['bound_k']} holds "
+            f"exactly on {prose(f['with_k'])}, with 1/a^j = {f['bound_j']} on {prose(f['with_j'])}; "
+            f"the paper's own result at this level is {f['printed']}.")
+    if f["equal"]:
+        return note
+    return note + (" The paper's applications use 1/a^j: the printed k is a typo for the loop "
+                   "variable j (the same slip is in both displays of Step 4)." if f["reproduces_j"] else
+                   " Neither bound reproduces the paper's result.")
+
+
+@writes("special_continuity")
+def _special_continuity(f: dict) -> str:
+    proved = f["proved"]
+    levels = f"levels 0..{proved - 1}" if proved > 1 else "level 0" if proved else "no level"
+    note = (f"At {f['parameter']} = {show(f['at'])}: JSR < 1 certified by a polytope norm for the difference schemes "
+            f"of {levels}; {f['why']}")
+    return note + (f" (necessity: {f['stability'] or 'C^0 needs none'})." if f["necessary"] else ".")
+
+
+# ------------------------------------------------------------------ pseudo-splines (kinds/pseudo_spline.py)
+
+@writes("pseudo_spline.identification")
+def _pseudo_spline_identification(f: dict) -> str:
+    l, cofactor = f["l"], f["cofactor"]
+    if f["equal"]:
+        return (f"With j = 2m, a_j = 2 C^m and the solved b(z) = {show(cofactor)} equals "
+                f"sum_(k=0)^{l} binom(m+{l}, k) S^k C^({l}-k) exactly in m: S = 2 x (the type-II [m,{l}] mask) "
+                "against the corrected Definition 2 (Dong and Shen's type II, a(xi) itself, not the printed "
+                "a(xi)^2: claim def2.type2). It is not a type-I mask (that would need |S/2|^2 = the sum).")
+    return f"The row's S is not 2 x the type-II [m,{l}] mask: b = {show(cofactor)}, expected {show(f['pseudo'])}."

@@ -31,7 +31,7 @@ from .transcription import ORIGINS, Claim, Transcription, TranscriptionError, lo
 from .notes import written
 from .verdicts import CheckError, certificate_path, check_claim, schemes_of
 
-def entry(claim: Claim, transcription: Transcription, proofs: Path) -> dict:
+def verdict_entry(claim: Claim, transcription: Transcription, proofs: Path) -> dict:
     """A claim's verdict entry as written: the core's verdict, its note written from the facts."""
     return written(check_claim(claim, schemes_of(claim, transcription.schemes), proofs))
 
@@ -43,7 +43,7 @@ def _check_in_worker(path: str, claim_ids: list[str], proofs: Path) -> list[dict
     """A group of claims, in a worker process that loads (once) the transcription they belong to."""
     transcription = _LOADED.get(path) or _LOADED.setdefault(path, load(Path(path)))
     claims = {c.id: c for c in transcription.claims}
-    return [entry(claims[i], transcription, proofs) for i in claim_ids]
+    return [verdict_entry(claims[i], transcription, proofs) for i in claim_ids]
 
 
 def _named(value: object) -> list[str]:
@@ -119,7 +119,7 @@ def run(papers: Path, proofs: Path, only: set[str] | None = None, jobs: int = 1,
                 raise
     else:
         for t, claim in tasks:
-            claims.append(entry(claim, t, proofs))
+            claims.append(verdict_entry(claim, t, proofs))
             progress.done(claim.paper)
     progress.close()
     claims.sort(key=lambda c: c["id"])

@@ -15,7 +15,7 @@ import sympy
 from .. import exact
 from ..exact import Algebraic, roots_inside
 from ..local import at, at_parameter, in_parameter, verify_charpoly
-from ..outcome import Outcome, decide, equals_algebraic, parse_constant, published_rational, prose, require, show, tex
+from ..outcome import Note, Outcome, decide, equals_algebraic, parse_constant, published_rational, require, show, tex
 from ..values import structured
 from ..transcription import Claim, SchemeEntry, TranscriptionError
 from . import kind, verified_once
@@ -216,13 +216,10 @@ def compare(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome:
     derived_set = describe(derived)
     level = certificate["level"]
     cells = len(certificate["cells"])
-    how = (f"{len(certificate['candidates'])} candidate endpoints (circle crossings), {cells} cells, each "
-           f"decided by Schur-Cohn at a rational sample" if certificate["generic"]
-           else f"{len(certificate['points'])} isolated parameter values decided exactly")
-    outcome = decide(claim, equal, claim.published["set"], derived_set,
-                     f"Step 4 at level {level}: {how}; endpoints compared exactly.",
-                     f"Step 4 at level {level} holds exactly on {prose(derived_set)}, not on the printed set "
-                     f"({how}).")
+    note = Note("criterion", {"equal": equal, "level": level, "cells": cells, "set": derived_set,
+                              "candidates": len(certificate["candidates"]) if certificate["generic"] else None,
+                              "points": len(certificate["points"]) if not certificate["generic"] else None})
+    outcome = decide(claim, equal, claim.published["set"], derived_set, note, note)
     return Outcome(outcome.verdict, str(claim.published["set"]), structured(derived_set, scheme.parameter),
                    set_tex(published), tex(derived_set), outcome.note)
 

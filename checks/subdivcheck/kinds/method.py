@@ -12,7 +12,7 @@ import sympy
 from .. import exact
 from ..algebra import analyse
 from ..local import at
-from ..outcome import Outcome, decide, prose, require, show
+from ..outcome import Note, Outcome, decide, prose, require, show
 from ..scheme import rebuild
 from ..transcription import Claim, SchemeEntry, TranscriptionError, expression, formula
 from . import criterion, kind
@@ -41,16 +41,14 @@ def compare_step4(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outco
     printed_set = criterion.describe(by_radius[printed_radius])
     consistent = criterion.same_set(applied, by_radius[printed_radius])
     reproduces_j = criterion.same_set(applied, with_j)
-    note_sets = (f"At j = {level} (k = {generic.k}, a = {a}) Step 4 with the bound 1/a^k = {bound_k} holds exactly on "
-                 f"{prose(criterion.describe(with_k))}, with 1/a^j = {bound_j} on {prose(criterion.describe(with_j))}; "
-                 f"the paper's own result at this level is {claim.published['set']}.")
+    note = Note("step4", {"level": level, "k": generic.k, "arity": a, "bound_k": bound_k, "bound_j": bound_j,
+                          "with_k": criterion.describe(with_k), "with_j": criterion.describe(with_j),
+                          "printed": claim.published["set"], "equal": consistent or bound_k == bound_j,
+                          "reproduces_j": reproduces_j})
     if consistent or bound_k == bound_j:
-        return decide(claim, True, [form, claim.published["set"]], [form, printed_set], note_sets, "")
+        return decide(claim, True, [form, claim.published["set"]], [form, printed_set], note, "")
     derived_form = sympy.Integer(1) / sympy.Symbol("a") ** sympy.Symbol("j")
-    outcome = decide(claim, False, [form, claim.published["set"]], [derived_form, printed_set], "",
-                     note_sets + (" The paper's applications use 1/a^j: the printed k is a typo for the loop "
-                                  "variable j (the same slip is in both displays of Step 4)." if reproduces_j else
-                                  " Neither bound reproduces the paper's result."))
+    outcome = decide(claim, False, [form, claim.published["set"]], [derived_form, printed_set], "", note)
     return Outcome(outcome.verdict, f"|lambda_i| < {show(form)} (set at j = {level}: {claim.published['set']})",
                    f"|lambda_i| < 1/a^j (with 1/a^k the set would be {prose(printed_set)})",
                    r"|\lambda_i| < " + sympy.latex(form), r"|\lambda_i| < 1/a^j", outcome.note)

@@ -16,7 +16,7 @@ import sympy
 from .. import exact
 from ..difference import difference, not_stable, require, verify_piece, word_product
 from ..exact import fq
-from ..outcome import Outcome, show
+from ..outcome import Note, Outcome, show
 from ..transcription import Claim, SchemeEntry
 from . import kind
 from .smoothness import bivariate, stable_shifts, verify_charpoly
@@ -70,8 +70,6 @@ def compare(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome:
     else:
         derived = f"C^{proved - 1} certified" if proved else "nothing certified"
         verdict = "refuted" if proved > level + 1 else "open"
-    levels = f"levels 0..{proved - 1}" if proved > 1 else "level 0" if proved else "no level"
-    note = (f"At {scheme.parameter} = {show(at)}: JSR < 1 certified by a polytope norm for the difference schemes "
-            f"of {levels}; {why}")
-    note += f" (necessity: {stability or 'C^0 needs none'})." if necessary else "."
-    return Outcome(verdict, published, derived, None, None, note)
+    return Outcome(verdict, published, derived, None, None, Note("special_continuity", {
+        "parameter": scheme.parameter, "at": at, "proved": proved, "why": why, "necessary": necessary,
+        "stability": stability}))

@@ -15,7 +15,7 @@ import sympy
 
 from ..algebra import sparse
 from ..expr import ParseError, parse, to_sympy
-from ..outcome import Outcome, decide_text, require, show
+from ..outcome import Note, Outcome, decide_text, require, show
 from ..values import structured
 from ..transcription import Claim, SchemeEntry, TranscriptionError, expression
 from . import kind
@@ -126,10 +126,6 @@ def compare(claim: Claim, scheme: SchemeEntry | None, certificate: dict) -> Outc
         base_ok = (f["factor"] == 2 and sympy.simplify(Z**(2 * f["shift"]) * f["base"]**2 - COS2) == 0)
         equal = base_ok and sympy.expand(cofactor - pseudo) == 0 and int(claim.published["l"]) == l \
             and int(claim.published.get("type", 2)) == 2
-        return decide_text(claim, equal, [claim.published["l"], claim.published.get("type", 2)], [l, 2],
-                      f"With j = 2m, a_j = 2 C^m and the solved b(z) = {show(cofactor)} equals "
-                      f"sum_(k=0)^{l} binom(m+{l}, k) S^k C^({l}-k) exactly in m: S = 2 x (the type-II [m,{l}] mask) "
-                      "against the corrected Definition 2 (Dong and Shen's type II, a(xi) itself, not the printed "
-                      "a(xi)^2: claim def2.type2). It is not a type-I mask (that would need |S/2|^2 = the sum).",
-                      f"The row's S is not 2 x the type-II [m,{l}] mask: b = {show(cofactor)}, expected {show(pseudo)}.")
+        note = Note("pseudo_spline.identification", {"equal": equal, "l": l, "cofactor": cofactor, "pseudo": pseudo})
+        return decide_text(claim, equal, [claim.published["l"], claim.published.get("type", 2)], [l, 2], note, note)
     raise TranscriptionError(f"{claim.id}: unknown pseudo_spline mode {mode!r}")
