@@ -25,7 +25,7 @@ def test_the_core_imports_no_layer_above_it() -> None:
 
 def test_every_note_a_kind_names_has_exactly_one_writer() -> None:
     named = {name for path in sorted((ROOT / "checks" / "subdivcheck" / "kinds").glob("*.py"))
-             for name in re.findall(r'Note\("([a-z_.]+)"', path.read_text(encoding="utf-8"))}
+             for name in re.findall(r'Note\("([a-z0-9_.]+)"', path.read_text(encoding="utf-8"))}
     assert named and named == set(notes.WRITERS)  # none missing, none unused
 
 
