@@ -3,8 +3,8 @@ Definition 2 agrees with textbook facts, and the prover never reads a published 
 from __future__ import annotations
 
 import filecmp
-import re
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -56,7 +56,10 @@ CORRUPTIONS = {
     "pseudo-spline: arity": (P + "def2.substitution", lambda d: d.__setitem__("arity", 3)),
     "lemma: symbol": (P + "def1", lambda d: _bump_term(d["symbol"])),
     "proof: Leibniz system": (P + "thm2.i2", lambda d: _bump_term(d["system"][3])),
-    "proof: Groebner basis": (P + "thm1", lambda d: d["groebner"][-1].pop()),
+    "proof: Groebner basis": (P + "thm1", lambda d: _bump_term(d["groebner"][-1][2])),
+    "proof: basis element dropped": (P + "thm1", lambda d: d["groebner"][-1].pop()),
+    "proof: cofactor of a basis element": (P + "thm1", lambda d: _bump_term(d["witnesses"][-1]["from_system"][2][1])),
+    "proof: cofactor of an equation": (P + "thm1", lambda d: _bump_term(d["witnesses"][-1]["to_basis"][3][0])),
     "pseudo-spline: sample mask": (P + "def2.type1", lambda d: _bump_term(d["samples"][4]["mask"])),
     "pseudo-spline: cofactor": (P + "sec4.2.pseudo_spline", lambda d: _bump_term(d["pseudo_cofactor"])),
     "lemma: refinement degree": (P + "lemma3", lambda d: d.__setitem__("refinement", 2)),
@@ -75,7 +78,13 @@ CAUGHT_BY = {
     'lemma: symbol': "the example's symbol differs from the transcription",
     'lemma: refinement degree': 'refinement degree differs',
     'lemma: shift': 'refinement degree differs',
-    'proof: Groebner basis': 'the Groebner basis of the first 4 equations differs',
+    'proof: Groebner basis': 'the Groebner basis of the first 4 equations: the cofactors of element 2 do not give it',
+    'proof: basis element dropped': 'the Groebner basis of the first 4 equations: one row of cofactors per basis '
+                                    'element and per equation is needed',
+    'proof: cofactor of a basis element': 'the Groebner basis of the first 4 equations: the cofactors of element 2 '
+                                          'do not give it',
+    'proof: cofactor of an equation': 'the Groebner basis of the first 4 equations: the cofactors of equation 3 do '
+                                      'not give it',
     'proof: Leibniz system': 'the Leibniz system differs',
     'pseudo-spline: cofactor': 'the pseudo-spline cofactor differs',
     'pseudo-spline: sample mask': 'the type-II mask at (m, l) = (3, 1) differs from the reference',
@@ -208,19 +217,46 @@ def test_prover_pseudo_spline_textbook():
 
 
 def test_ideals_are_checked_not_completed():
-    """The checker's Groebner bases come from inter-reduction and Buchberger's criterion only: an
-    ideal whose inter-reduced generators are no Groebner basis is reported, not completed; radical
-    membership outside ideals of the shape x - f(smaller variables) is reported too."""
+    """The checker's Groebner bases of printed systems come from inter-reduction and Buchberger's
+    criterion only: an ideal whose inter-reduced generators are no Groebner basis is reported, not
+    completed; radical membership outside ideals of the shape x - f(smaller variables) is reported too."""
     from subdivcheck.exact import CertificateError
     from subdivcheck.kinds import proof
 
     a1, a2, m2 = proof.G["alpha1"], proof.G["alpha2"], proof.G["M2"]
     assert proof.basis([2 * a1 - 4 * m2, a2 + a1]) == sorted([a1 - 2 * m2, a2 + 2 * m2], key=str)
-    assert proof.contains([a1 - m2], a1**2 - m2**2) and not proof.contains([a1 - m2], a1)
+    assert proof.contains(proof.basis([a1 - m2]), a1**2 - m2**2) and not proof.contains(proof.basis([a1 - m2]), a1)
     with pytest.raises(CertificateError, match="Buchberger's criterion fails"):
         proof.basis([a1**2 - a2, a1 * a2 - 1])
     with pytest.raises(CertificateError, match="radical membership is not decided"):
         proof.in_radical([a1**2], a1)
+
+
+def _as_sparse(p: sympy.Expr) -> dict:
+    from subdivcheck.kinds import proof
+
+    poly = sympy.Poly(p, *proof.GENS)
+    return {"vars": proof.VARIABLES, "terms": [[list(m), str(c)] for m, c in poly.terms()]}
+
+
+@pytest.mark.parametrize("equations, check", [
+    ("alpha1*alpha2 - 1, alpha1*M2 - 1", "two leading monomials share a variable (the product criterion does not apply)"),
+    ("2*alpha1", "an element is not monic"),
+    ("alpha1 - M2, M2", "not reduced"),
+])
+def test_a_certified_basis_needs_the_product_criterion_and_to_be_reduced(equations, check):
+    """A basis listed with valid cofactors (here the equations themselves, identity cofactors) is
+    still rejected unless it is the reduced Groebner basis: leading monomials pairwise coprime (so
+    Buchberger's product criterion applies), every element monic, no term divisible by another's
+    leading monomial."""
+    from subdivcheck.exact import CertificateError
+    from subdivcheck.kinds import proof
+
+    polys = [sympy.sympify(e, locals={str(g): g for g in proof.GENS}) for e in equations.split(", ")]
+    identity = [[_as_sparse(sympy.Integer(int(i == j))) for j in range(len(polys))] for i in range(len(polys))]
+    with pytest.raises(CertificateError, match=re.escape(check)):
+        proof.certified_basis(polys, [_as_sparse(p) for p in polys],
+                              {"from_system": identity, "to_basis": identity}, len(polys) - 1)
 
 
 def test_a_generating_function_off_by_a_constant_names_the_factor(sq):

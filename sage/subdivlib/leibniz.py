@@ -82,6 +82,21 @@ def groebner(polys: list[Any]) -> list[Any]:
     return sorted((b / b.lc() for b in basis), key=lambda p: str(p))
 
 
+def witnesses(polys: list[Any], basis: list[Any]) -> dict[str, list[list[Any]]]:
+    """The cofactors that show ``basis`` and ``polys`` generate one ideal: ``from_system[k][i]`` with
+    ``basis[k] = sum_i from_system[k][i] polys[i]`` and ``to_basis[i][k]`` with ``polys[i] = sum_k
+    to_basis[i][k] basis[k]`` (Singular's ``lift``; a zero polynomial gets zero cofactors)."""
+    R = polys[0].parent()
+    nonzero = [i for i, p in enumerate(polys) if p != 0]
+    system = R.ideal([polys[i] for i in nonzero])
+    from_system = []
+    for g in basis:
+        lifted = dict(zip(nonzero, g.lift(system)))
+        from_system.append([lifted.get(i, R(0)) for i in range(len(polys))])
+    to_basis = [list(p.lift(R.ideal(basis))) if p != 0 else [R(0)] * len(basis) for p in polys]
+    return {"from_system": from_system, "to_basis": to_basis}
+
+
 def eliminate_to_a(R: Any, polys: list[Any]) -> list[Any]:
     """The conditions on ``a`` alone: the basis elements free of the alphas and moments."""
     a_vars = {f"A{i}" for i in range(6)}

@@ -1,6 +1,10 @@
 """Sun and Qi 2023, Section 3: the derivative systems of Theorems 1 and 2, re-derived by the Leibniz
-rule and compared with the printed lines as polynomial ideals (reduced lex Groebner bases, checked
-by inter-reduction and Buchberger's criterion, never completed; membership by division).
+rule and compared with the printed lines as polynomial ideals (reduced lex Groebner bases; membership
+by division). The bases of the exact systems are the certificate's, checked by witnesses: cofactors
+both ways (the basis and the system generate one ideal), leading monomials pairwise coprime
+(Buchberger's product criterion: a Groebner basis), monic and reduced (so the unique reduced one).
+The printed systems (published values, which the prover never reads) are inter-reduced here and
+checked by Buchberger's criterion, never completed.
 
 ``S = a b``, ``b = 1 + sum_k alpha_k (z^-k + z^k - 2)``: ``b^(n)(1) = sum_k alpha_k c_n(k)`` with
 ``c_n(x) = (-x)_n + (x)_n`` (falling factorials), which for ``n <= 5`` is a combination of the moments
@@ -126,28 +130,59 @@ def basis(polys: list[sympy.Expr]) -> list[sympy.Expr]:
     return _BASES[key]
 
 
-def contains(polys: list[sympy.Expr], p: sympy.Expr) -> bool:
-    """``p`` in the ideal of ``polys``: its remainder modulo the checked Groebner basis is zero."""
-    return sympy.expand(p) == 0 or (bool(basis(polys)) and _remainder(p, basis(polys)) == 0)
+def contains(groebner: list[sympy.Expr], p: sympy.Expr) -> bool:
+    """``p`` in the ideal of the checked Groebner basis ``groebner``: its remainder is zero."""
+    return sympy.expand(p) == 0 or (bool(groebner) and _remainder(p, groebner) == 0)
 
 
-def in_radical(polys: list[sympy.Expr], p: sympy.Expr) -> bool:
-    """``p`` vanishes on the variety of ``polys``. Decided where the reduced basis has the shape
-    ``x - f(smaller variables)`` throughout: then ``QQ[x]/I`` is a polynomial ring in the other
-    variables, ``I`` is prime, and its radical is ``I`` itself."""
-    if contains(polys, p):
+def in_radical(groebner: list[sympy.Expr], p: sympy.Expr) -> bool:
+    """``p`` vanishes on the variety of the ideal of the reduced basis ``groebner``. Decided where
+    the basis has the shape ``x - f(smaller variables)`` throughout: then ``QQ[x]/I`` is a polynomial
+    ring in the other variables, ``I`` is prime, and its radical is ``I`` itself."""
+    if contains(groebner, p):
         return True
-    leads = [sympy.Poly(g, *GENS).LM(order="lex").exponents for g in basis(polys)]
+    leads = [sympy.Poly(g, *GENS).LM(order="lex").exponents for g in groebner]
     require(all(sum(m) == 1 for m in leads), "radical membership is not decided: the ideal is not of the "
             "shape x - f(smaller variables)")
     return False
 
 
+def _combination(cofactors: list[dict], polys: list[sympy.Expr]) -> sympy.Expr:
+    require(len(cofactors) == len(polys), "a row of cofactors has the wrong length")
+    return sympy.expand(sum((sparse(c) * p for c, p in zip(cofactors, polys)), sympy.Integer(0)))
+
+
+def certified_basis(equations: list[sympy.Expr], listed: list[dict], witnesses: dict, n: int) -> list[sympy.Expr]:
+    """The certificate's basis of ``equations`` (the first ``n + 1``), checked as their reduced lex
+    Groebner basis by its witnesses: ``basis[k] = sum_i from_system[k][i] equations[i]`` and
+    ``equations[i] = sum_k to_basis[i][k] basis[k]`` (one ideal); the leading monomials pairwise
+    coprime (every S-polynomial reduces to zero: Buchberger's product criterion); each element monic,
+    no term of one divisible by the leading monomial of another (reduced, hence unique)."""
+    where = f"the Groebner basis of the first {n + 1} equations"
+    given = [sparse(c) for c in listed]
+    require(all(g != 0 for g in given) and (bool(given) or all(e == 0 for e in equations)), f"{where} is empty or has 0")
+    require(len(witnesses["from_system"]) == len(given) and len(witnesses["to_basis"]) == len(equations),
+            f"{where}: one row of cofactors per basis element and per equation is needed")
+    for k, (row, g) in enumerate(zip(witnesses["from_system"], given)):
+        require(_combination(row, equations) == g, f"{where}: the cofactors of element {k} do not give it")
+    for i, (row, e) in enumerate(zip(witnesses["to_basis"], equations)):
+        require(_combination(row, given) == sympy.expand(e), f"{where}: the cofactors of equation {i} do not give it")
+    polys = [sympy.Poly(g, *GENS) for g in given]
+    leads = [p.LM(order="lex").exponents for p in polys]
+    require(all(p.LC(order="lex") == 1 for p in polys), f"{where}: an element is not monic")
+    require(all(not any(a and b for a, b in zip(leads[j], leads[k])) for j in range(len(leads)) for k in range(j)),
+            f"{where}: two leading monomials share a variable (the product criterion does not apply)")
+    require(all(not all(x >= y for x, y in zip(m, leads[k])) for j, p in enumerate(polys) for m in p.monoms()
+                for k in range(len(leads)) if k != j), f"{where}: not reduced")
+    return sorted(given, key=str)
+
+
 @verified_once
-def verify(scheme: None, certificate: dict) -> tuple[str, int, list[sympy.Expr]]:
-    """The certificate's case, degree and Leibniz system, every listed derivative, Groebner basis
-    and condition on ``a`` re-derived and compared (once per certificate content and process: the
-    claims about one system share it; the system returned is shared, never mutated)."""
+def verify(scheme: None, certificate: dict) -> tuple[str, int, list[sympy.Expr], list[list[sympy.Expr]]]:
+    """The certificate's case, degree and Leibniz system and every listed derivative re-derived and
+    compared, the Groebner bases of the first ``n + 1`` equations checked by their witnesses
+    (``certified_basis``), the conditions on ``a`` read off the last (once per certificate content and
+    process: the claims about one system share it; what it returns is shared, never mutated)."""
     case, degree = str(certificate["case"]), int(certificate["degree"])
     require(certificate.get("arity") == 2, "arity differs (Theorems 1 and 2: binary schemes)")
     require(certificate["variables"] == VARIABLES, "variables differ")
@@ -157,16 +192,15 @@ def verify(scheme: None, certificate: dict) -> tuple[str, int, list[sympy.Expr]]
             "the Leibniz system differs")
     require(all(sympy.expand(sparse(c) - s_derivative(case, n)) == 0
                 for n, c in enumerate(certificate["derivatives"])), "a derivative S^(n)(1) differs")
-    for n, listed in enumerate(certificate["groebner"]):
-        mine = basis(equations[:n + 1])
-        theirs = sorted((sparse(c) for c in listed), key=str)
-        require(len(mine) == len(theirs) and all(sympy.expand(a - b) == 0 for a, b in zip(mine, theirs)),
-                f"the Groebner basis of the first {n + 1} equations differs")
+    require(len(certificate["groebner"]) == len(certificate["witnesses"]) == len(equations),
+            "one Groebner basis and its witnesses per leading part of the system are needed")
+    bases = [certified_basis(equations[:n + 1], listed, witnesses, n)
+             for n, (listed, witnesses) in enumerate(zip(certificate["groebner"], certificate["witnesses"]))]
     on_a = {G[f"A{k}"] for k in range(6)}
     conditions = sorted((sparse(c) for c in certificate["conditions_on_a"]), key=str)
-    require(conditions == sorted((g for g in basis(equations) if g.free_symbols <= on_a), key=str),
+    require(conditions == sorted((g for g in bases[-1] if g.free_symbols <= on_a), key=str),
             "the conditions on a (the basis elements in A0..A5 alone) differ")
-    return case, degree, equations
+    return case, degree, equations, bases
 
 
 def polynomial(text: str, case: str, where: str) -> sympy.Expr:
@@ -186,7 +220,7 @@ def polynomial(text: str, case: str, where: str) -> sympy.Expr:
 
 @kind("proof")
 def compare(claim: Claim, scheme: SchemeEntry | None, certificate: dict) -> Outcome:
-    case, degree, equations = verify(scheme, certificate)
+    case, degree, equations, bases = verify(scheme, certificate)
     require(case == str(claim.options.get("case")) and degree == int(claim.options.get("degree")),
             "case or degree differs from the claim")
     mode = str(claim.options.get("mode"))
@@ -198,7 +232,7 @@ def compare(claim: Claim, scheme: SchemeEntry | None, certificate: dict) -> Outc
         difference = sympy.expand(printed - exact_value)
         if difference == 0:
             return decide_text(claim, True, printed, exact_value, f"Equal to S^({degree})(1) identically.", "")
-        used = next((k for k in range(1, degree + 1) if contains(equations[:k], difference)), None)
+        used = next((k for k in range(1, degree + 1) if contains(bases[k - 1], difference)), None)
         if used is None:
             return decide_text(claim, False, printed, exact_value, "", f"S^({degree})(1) = {show(exact_value)}.")
         return decide_text(claim, False, printed, exact_value, "", Note("proof.identity", {
@@ -207,42 +241,42 @@ def compare(claim: Claim, scheme: SchemeEntry | None, certificate: dict) -> Outc
         printed = [polynomial(t, case, f"{where}.equations[{i}]") for i, t in enumerate(claim.published["equations"])]
         if mode == "lines":
             require(len(printed) == len(equations), "lines: one printed line per equation of the system")
-            bad = next((n for n in range(len(printed)) if basis(printed[:n + 1]) != basis(equations[:n + 1])), None)
+            bad = next((n for n in range(len(printed)) if basis(printed[:n + 1]) != bases[n]), None)
             return decide_text(claim, bad is None, claim.published["equations"], [sympy.Eq(e, 0) for e in equations],
                           "Each printed line is equivalent to the exact line S^(n)(1) = 0 given the lines before it "
                           "(equal ideals, lex Groebner bases).",
                           f"Line {bad} is not equivalent to S^({bad})(1) = 0 given the lines before it." if bad is not None else "")
-        same_ideal = basis(printed) == basis(equations)
-        same_variety = same_ideal or (all(in_radical(printed, e) for e in equations) and
-                                      all(in_radical(equations, p) for p in printed))
-        solved = [g for g in basis(equations) if g not in conditions]
+        same_ideal = basis(printed) == bases[-1]
+        same_variety = same_ideal or (all(in_radical(basis(printed), e) for e in equations) and
+                                      all(in_radical(bases[-1], p) for p in printed))
+        solved = [g for g in bases[-1] if g not in conditions]
         derived = [sympy.Eq(g, 0) for g in conditions + solved]
         note = Note("proof.equivalent", {
             "equal": same_variety, "degree": degree, "case": case, "same_ideal": same_ideal, "conditions": conditions,
-            "missing": [e for e in equations if not in_radical(printed, e)],
-            "extra": [p for p in printed if not in_radical(equations, p)]})
+            "missing": [e for e in equations if not in_radical(basis(printed), e)],
+            "extra": [p for p in printed if not in_radical(bases[-1], p)]})
         return decide_text(claim, same_variety, claim.published["equations"], derived, note, note)
     if mode == "line":
         n = int(claim.options["line"])
         printed = polynomial(str(claim.published["equation"]), case, f"{where}.equation")
-        equal = basis(equations[:n] + [printed]) == basis(equations[:n + 1])
+        equal = basis(equations[:n] + [printed]) == bases[n]
         return decide_text(claim, equal, claim.published["equation"], sympy.Eq(equations[n], 0),
                       f"Equivalent to S^({n})(1) = 0 given the earlier lines.",
                       f"Not equivalent to S^({n})(1) = 0 = {show(equations[n])} given the earlier lines.")
     if mode == "consequence":
         printed = polynomial(str(claim.published["equation"]), case, f"{where}.equation")
-        holds = contains(equations, printed)
+        holds = contains(bases[-1], printed)
         correction = claim.options.get("correction")
         derived: object = "holds"
         note_bad = "Not a consequence of the system (not in its ideal, checked by Groebner reduction)."
         if not holds:
-            if in_radical(equations, printed):
+            if in_radical(bases[-1], printed):
                 return decide_text(claim, True, claim.published["equation"], "holds on the solution set",
                               "Vanishes on the solution set of the system (radical membership).", "")
             derived = "false"
             if correction is not None:
                 fixed = polynomial(str(correction), case, f"{claim.id}: correction")
-                if contains(equations, fixed):
+                if contains(bases[-1], fixed):
                     derived = str(correction)
                     note_bad += f" The corrected equation {correction} is in the ideal (checked)."
                 else:
@@ -252,13 +286,13 @@ def compare(claim: Claim, scheme: SchemeEntry | None, certificate: dict) -> Outc
     if mode == "implies":
         premises = [polynomial(t, case, f"{where}.premises[{i}]") for i, t in enumerate(claim.published["premises"])]
         conclusion = polynomial(str(claim.published["conclusion"]), case, f"{where}.conclusion")
-        valid = contains(premises, conclusion)
-        true = contains(equations, conclusion)
+        valid = contains(basis(premises), conclusion)
+        true = contains(bases[-1], conclusion)
         note = f"The conclusion {'is' if true else 'is not'} a consequence of the whole system."
         correction = claim.options.get("correction")
         if not valid and correction is not None:
             fixed = [polynomial(str(correction), case, f"{claim.id}: correction")] + premises[:1]
-            note += (f" With the corrected premise {correction} the inference is valid." if contains(fixed, conclusion)
+            note += (f" With the corrected premise {correction} the inference is valid." if contains(basis(fixed), conclusion)
                      else f" Even with {correction} the inference fails.")
         return decide_text(claim, valid, claim.published["conclusion"], "follows" if valid else "does not follow",
                       "The conclusion lies in the ideal of the printed premises. " + note,
