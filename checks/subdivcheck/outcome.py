@@ -7,7 +7,7 @@ from typing import Any
 import sympy
 
 from .algebra import require  # noqa: F401  (re-exported: the kinds' one failed-check helper)
-from .exact import Algebraic, CertificateError, q
+from .exact import Algebraic, q
 from .expr import Node, ParseError, parse, to_arb
 from .transcription import Claim, SchemeEntry, TranscriptionError, expression
 from .values import structured

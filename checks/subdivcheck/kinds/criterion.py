@@ -15,7 +15,7 @@ import sympy
 from .. import exact
 from ..exact import Algebraic, roots_inside
 from ..local import at, at_parameter, in_parameter, verify_charpoly
-from ..outcome import Note, Outcome, decide, equals_algebraic, parse_constant, published_rational, require, show, tex
+from ..outcome import Note, Outcome, decide, equals_algebraic, parse_constant, published_rational, require, tex
 from ..values import structured
 from ..transcription import Claim, SchemeEntry, TranscriptionError
 from . import kind, verified_once

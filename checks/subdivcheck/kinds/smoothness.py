@@ -33,8 +33,8 @@ from ..exact import Algebraic, CertificateError, fq
 from ..expr import Node, ParseError, rational, to_sympy
 from ..local import at_parameter, identical_charpoly
 from ..outcome import Outcome, equals_algebraic, show
-from ..values import end, integer_text
 from ..transcription import Claim, SchemeEntry
+from ..values import end, integer_text
 from . import kind, verified_once
 from .criterion import parse_set, set_tex
 
