@@ -15,8 +15,10 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 PACKAGE = ROOT / "checks" / "subdivcheck"
-#: Calls that solve or search instead of checking a witness (issue 15: none should remain).
-SOLVERS = re.compile(r"\b(solve|solveset|nonlinsolve|linsolve|groebner|GroebnerBasis|linprog|roots)\s*\(")
+#: Calls that solve or search instead of checking a witness (issue 15: none should remain), and
+#: sympy's multivariate division ``reduced``, listed because it still does more than check a witness
+#: where it inter-reduces a printed system (kinds/proof.py).
+SOLVERS = re.compile(r"\b(solve|solveset|nonlinsolve|linsolve|groebner|GroebnerBasis|linprog|roots|reduced)\s*\(")
 
 
 def closure() -> list[Path]:
