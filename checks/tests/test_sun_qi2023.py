@@ -58,8 +58,8 @@ CORRUPTIONS = {
     "proof: Leibniz system": (P + "thm2.i2", lambda d: _bump_term(d["system"][3])),
     "proof: Groebner basis": (P + "thm1", lambda d: _bump_term(d["groebner"][-1][2])),
     "proof: basis element dropped": (P + "thm1", lambda d: d["groebner"][-1].pop()),
-    "proof: cofactor of a basis element": (P + "thm1", lambda d: _bump_term(d["witnesses"][-1]["from_system"][2][1])),
-    "proof: cofactor of an equation": (P + "thm1", lambda d: _bump_term(d["witnesses"][-1]["to_basis"][3][0])),
+    "proof: cofactor of a basis element": (P + "thm1", lambda d: _bump_term({"terms": d["witnesses"][-1]["from_system"][2][1]})),
+    "proof: cofactor of an equation": (P + "thm1", lambda d: _bump_term({"terms": d["witnesses"][-1]["to_basis"][3][0]})),
     "pseudo-spline: sample mask": (P + "def2.type1", lambda d: _bump_term(d["samples"][4]["mask"])),
     "pseudo-spline: cofactor": (P + "sec4.2.pseudo_spline", lambda d: _bump_term(d["pseudo_cofactor"])),
     "lemma: refinement degree": (P + "lemma3", lambda d: d.__setitem__("refinement", 2)),
@@ -253,7 +253,7 @@ def test_a_certified_basis_needs_the_product_criterion_and_to_be_reduced(equatio
     from subdivcheck.kinds import proof
 
     polys = [sympy.sympify(e, locals={str(g): g for g in proof.GENS}) for e in equations.split(", ")]
-    identity = [[_as_sparse(sympy.Integer(int(i == j))) for j in range(len(polys))] for i in range(len(polys))]
+    identity = [[_as_sparse(sympy.Integer(int(i == j)))["terms"] for j in range(len(polys))] for i in range(len(polys))]
     with pytest.raises(CertificateError, match=re.escape(check)):
         proof.certified_basis(polys, [_as_sparse(p) for p in polys],
                               {"from_system": identity, "to_basis": identity}, len(polys) - 1)

@@ -195,7 +195,7 @@ def proof_data(question: Question) -> dict:
             "derivatives": [sparse(leibniz.s_derivative(R, case, n), names) for n in range(degree + 1)],
             "system": [sparse(p, names) for p in equations],
             "groebner": [[sparse(p, names) for p in bases[n]] for n in range(len(equations))],
-            "witnesses": [{key: [[sparse(c, names) for c in row] for row in rows]
+            "witnesses": [{key: [[sparse(c, names)["terms"] for c in row] for row in rows]
                            for key, rows in leibniz.witnesses(equations[:n + 1], bases[n]).items()}
                           for n in range(len(equations))],
             "conditions_on_a": [sparse(p, names) for p in leibniz.eliminate_to_a(R, equations)]}

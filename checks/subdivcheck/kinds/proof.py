@@ -147,9 +147,11 @@ def in_radical(groebner: list[sympy.Expr], p: sympy.Expr) -> bool:
     return False
 
 
-def _combination(cofactors: list[dict], polys: list[sympy.Expr]) -> sympy.Expr:
+def _combination(cofactors: list[list], polys: list[sympy.Expr]) -> sympy.Expr:
+    """``sum_i cofactors[i] polys[i]``, each cofactor given by its terms in ``VARIABLES``."""
     require(len(cofactors) == len(polys), "a row of cofactors has the wrong length")
-    return sympy.expand(sum((sparse(c) * p for c, p in zip(cofactors, polys)), sympy.Integer(0)))
+    return sympy.expand(sum((sparse({"vars": VARIABLES, "terms": c}) * p for c, p in zip(cofactors, polys)),
+                            sympy.Integer(0)))
 
 
 def certified_basis(equations: list[sympy.Expr], listed: list[dict], witnesses: dict, n: int) -> list[sympy.Expr]:
