@@ -25,11 +25,12 @@ import sympy
 
 from .exact import CertificateError
 from .expr import ParseError
+from .notes import written
 from .outcome import VERDICTS
 from .progress import Progress
 from .transcription import ORIGINS, Claim, Transcription, TranscriptionError, load
-from .notes import written
 from .verdicts import CheckError, certificate_path, check_claim, schemes_of
+
 
 def verdict_entry(claim: Claim, transcription: Transcription, proofs: Path) -> dict:
     """A claim's verdict entry as written: the core's verdict, its note written from the facts."""
