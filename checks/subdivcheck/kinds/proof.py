@@ -97,9 +97,20 @@ def _monic(f: sympy.Expr) -> sympy.Expr:
     return sympy.expand(f / sympy.Poly(f, *GENS).LC(order="lex"))
 
 
+def _lead(f: sympy.Expr) -> tuple[int, ...]:
+    """The exponents of the lex leading monomial of ``f`` (in ``VARIABLES``)."""
+    return sympy.Poly(f, *GENS).LM(order="lex").exponents
+
+
+def _coprime(f: sympy.Expr, g: sympy.Expr) -> bool:
+    """Leading monomials without a common variable: then the S-polynomial of ``f`` and ``g`` reduces
+    to zero modulo ``{f, g}`` (Buchberger's product criterion), so it need not be divided."""
+    return not any(a and b for a, b in zip(_lead(f), _lead(g)))
+
+
 def _s_polynomial(f: sympy.Expr, g: sympy.Expr) -> sympy.Expr:
     """``lcm/LT(f) f - lcm/LT(g) g`` for monic ``f``, ``g`` (lcm of the leading monomials)."""
-    mf, mg = (sympy.Poly(h, *GENS).LM(order="lex").exponents for h in (f, g))
+    mf, mg = _lead(f), _lead(g)
     lcm = [max(a, b) for a, b in zip(mf, mg)]
     return sympy.expand(sympy.prod([x**(c - a) for x, c, a in zip(GENS, lcm, mf)]) * f
                         - sympy.prod([x**(c - b) for x, c, b in zip(GENS, lcm, mg)]) * g)
@@ -109,8 +120,9 @@ def basis(polys: list[sympy.Expr]) -> list[sympy.Expr]:
     """The reduced lex Groebner basis of the ideal of ``polys``, checked rather than computed: the
     polynomials are inter-reduced by division (each replaced by its remainder modulo the others,
     which keeps the ideal) and made monic, and Buchberger's criterion (every S-polynomial divides to
-    zero) shows the result a Groebner basis; reduced and monic, it is the unique reduced one. Where
-    the criterion fails the lines are not decided here (a Groebner completion would be needed)."""
+    zero; those of coprime leading monomials do by the product criterion) shows the result a Groebner
+    basis; reduced and monic, it is the unique reduced one. Where the criterion fails the lines are
+    not decided here (a Groebner completion would be needed)."""
     polys = [e for e in (sympy.expand(p) for p in polys) if e != 0]
     key = frozenset(polys)  # the ideal's generators (the reduced basis does not depend on their order)
     if key not in _BASES:
@@ -123,7 +135,8 @@ def basis(polys: list[sympy.Expr]) -> list[sympy.Expr]:
                 i += 1
             else:
                 reduced, i = rest[:i] + ([_monic(r)] if r != 0 else []) + rest[i:], 0
-        require(all(_remainder(_s_polynomial(f, g), reduced) == 0 for f, g in combinations(reduced, 2)),
+        require(all(_coprime(f, g) or _remainder(_s_polynomial(f, g), reduced) == 0
+                    for f, g in combinations(reduced, 2)),
                 "Buchberger's criterion fails for the inter-reduced equations: their ideal is not decided "
                 "without a Groebner completion")
         _BASES[key] = sorted(reduced, key=str)
@@ -141,8 +154,7 @@ def in_radical(groebner: list[sympy.Expr], p: sympy.Expr) -> bool:
     ring in the other variables, ``I`` is prime, and its radical is ``I`` itself."""
     if contains(groebner, p):
         return True
-    leads = [sympy.Poly(g, *GENS).LM(order="lex").exponents for g in groebner]
-    require(all(sum(m) == 1 for m in leads), "radical membership is not decided: the ideal is not of the "
+    require(all(sum(_lead(g)) == 1 for g in groebner), "radical membership is not decided: the ideal is not of the "
             "shape x - f(smaller variables)")
     return False
 
@@ -169,10 +181,9 @@ def certified_basis(equations: list[sympy.Expr], listed: list[dict], witnesses: 
         require(_combination(row, equations) == g, f"{where}: the cofactors of element {k} do not give it")
     for i, (row, e) in enumerate(zip(witnesses["to_basis"], equations)):
         require(_combination(row, given) == sympy.expand(e), f"{where}: the cofactors of equation {i} do not give it")
-    polys = [sympy.Poly(g, *GENS) for g in given]
-    leads = [p.LM(order="lex").exponents for p in polys]
+    polys, leads = [sympy.Poly(g, *GENS) for g in given], [_lead(g) for g in given]
     require(all(p.LC(order="lex") == 1 for p in polys), f"{where}: an element is not monic")
-    require(all(not any(a and b for a, b in zip(leads[j], leads[k])) for j in range(len(leads)) for k in range(j)),
+    require(all(_coprime(f, g) for f, g in combinations(given, 2)),
             f"{where}: two leading monomials share a variable (the product criterion does not apply)")
     require(all(not all(x >= y for x, y in zip(m, leads[k])) for j, p in enumerate(polys) for m in p.monoms()
                 for k in range(len(leads)) if k != j), f"{where}: not reduced")
