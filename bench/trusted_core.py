@@ -15,8 +15,10 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 PACKAGE = ROOT / "checks" / "subdivcheck"
-#: Calls that solve or search instead of checking a witness (issue 15: none should remain).
-SOLVERS = re.compile(r"\b(solve|solveset|nonlinsolve|linsolve|groebner|GroebnerBasis|linprog|roots)\s*\(")
+#: Calls that solve or search instead of checking a witness (issue 15: none should remain), and
+#: sympy's multivariate division ``reduced``, listed because it still does more than check a witness
+#: where it inter-reduces a printed system (kinds/proof.py).
+SOLVERS = re.compile(r"\b(solve|solveset|nonlinsolve|linsolve|groebner|GroebnerBasis|linprog|roots|reduced)\s*\(")
 
 
 def closure() -> list[Path]:
@@ -47,7 +49,7 @@ def main() -> int:
     for name, lines in sorted(rows.items(), key=lambda kv: -kv[1]):
         print(f"{lines:6d}  {name}")
     print(f"{result['trusted_lines']:6d}  trusted core: import closure of subdivcheck.verdicts ({len(rows)} modules)")
-    print(f"{result['outside_lines']:6d}  outside it (report, command line): {', '.join(outside)}")
+    print(f"{result['outside_lines']:6d}  outside it (report, notes, front ends): {', '.join(outside)}")
     for name, calls in sorted(solvers.items()):
         print(f"solver calls in {name}: {', '.join(calls)}")
     return 0
