@@ -6,8 +6,8 @@ certificate's candidate ``{"poly", "interval", "approx"}``, or an end of an exac
 ``poly`` and ``interval``); it is typeset as a
 fraction, a closed form with one square root, or in words, "the real root ≈ 0.1927292 of
 32θ³ + 4θ − 1". An exact smoothness set (issue 12: ``holds`` / ``fails`` / ``undecided``, each a
-list of intervals) is read from the claim's ``truth`` when the verdicts have it, else derived
-from its continuity certificate (certified pieces, refuted cells): :func:`exact_sets`.
+list of intervals) is read from the claim's ``truth`` in the verdicts, never re-derived from a
+certificate: :func:`exact_sets`.
 """
 from __future__ import annotations
 
@@ -64,7 +64,6 @@ class ExactSets:
     holds: list[Span] = field(default_factory=list)
     fails: list[Span] = field(default_factory=list)
     undecided: list[Span] = field(default_factory=list)
-    source: str = "truth"  # or "certificate": derived here from the continuity certificate
 
 
 def union_tex(spans: list[Span]) -> str:
@@ -120,49 +119,14 @@ def brief_end(cand: dict[str, Any], closed: bool) -> End:
     return End(tex, C.value(cand), closed)
 
 
-def rational_end(v: Fraction, closed: bool) -> End:
-    """A rational end of a certified piece; long fractions as a decimal rounded inwards is the
-    table's business, here the exact value."""
-    return End(T.frac(v), float(v), closed)
-
-
-def from_certificate(cert: dict[str, Any]) -> ExactSets:
-    """Certified pieces (closed, rational ends) and the merged refuted cells (open, algebraic
-    ends) of a continuity certificate; what lies between is undecided."""
-    var = str(cert.get("parameter", "t"))
-    sets = ExactSets(int(cert["level"]), var, source="certificate")
-    for lo, hi in cert.get("certified") or []:
-        lo, hi = Fraction(str(lo)), Fraction(str(hi))
-        sets.holds.append(Span(rational_end(lo, True), rational_end(hi, True)))
-    cells = [cell for r in cert.get("refutations") or [] for cell in C.refuted_cells(r)]
-    ordered = sorted(cells, key=lambda c: (-math.inf if c[0] is None else C.value(c[0]),
-                                           math.inf if c[1] is None else C.value(c[1])))
-    merged: list[list[Any]] = []
-    for lo, hi in ordered:
-        a = -math.inf if lo is None else C.value(lo)
-        b = math.inf if hi is None else C.value(hi)
-        if merged and a <= merged[-1][1] + 1e-12 * (1 + abs(a)):  # touching cells join
-            if b > merged[-1][1]:
-                merged[-1][1], merged[-1][3] = b, hi
-        else:
-            merged.append([a, b, lo, hi])
-    sets.fails = [Span(None if lo is None else candidate_end(lo, var, False),
-                       None if hi is None else candidate_end(hi, var, False))
-                  for _, _, lo, hi in merged]
-    return sets
-
-
-def exact_sets(claim: dict[str, Any], cert: dict[str, Any] | None) -> ExactSets | None:
-    """The claim's exact smoothness sets: the verdicts' ``truth`` if present, else derived from
-    a continuity certificate; None for other claims."""
+def exact_sets(claim: dict[str, Any]) -> ExactSets | None:
+    """The claim's exact smoothness sets, the verdicts' ``truth``; None for a claim without one."""
     truth = claim.get("truth")
     if truth is not None:
         try:
             return from_truth(truth)
         except (KeyError, TypeError, ValueError, AttributeError) as e:
             raise ValueError(f"claim {claim['id']}: field 'truth': {e}") from None
-    if cert and cert.get("kind") == "continuity":
-        return from_certificate(cert)
     return None
 
 

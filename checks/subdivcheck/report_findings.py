@@ -107,7 +107,7 @@ def claim_lines(claims: list[dict[str, Any]], certs: dict[str, dict]) -> list[st
                                           c["kind"] not in CENTRAL_KINDS, c["kind"] == "romani",
                                           not place(c["id"]).startswith("thm")))
     for c in order:
-        sets = E.exact_sets(c, certs.get(c["id"])) if c["verdict"] == "refuted" else None
+        sets = E.exact_sets(c) if c["verdict"] == "refuted" else None
         head = rf"\verdict{{{c['verdict']}}} {link(c, T.text(location_head(c)))}: "
         if sets is not None:
             lines.append(head + rf"{T.text(c['statement'])} True: {E.sets_text(sets)}.")
@@ -195,7 +195,7 @@ def findings_tex(data: dict[str, Any], certs: dict[str, dict]) -> str:
 def correction(claim: dict[str, Any], cert: dict | None) -> str:
     """The corrected value: the exact sets, else the derived value; a generating function that is
     a constant multiple of the printed one says so first (``factor``, checks/FORMAT.md)."""
-    sets = E.exact_sets(claim, cert)
+    sets = E.exact_sets(claim)
     if sets is not None:
         return E.sets_text(sets)
     factor = claim.get("factor")
@@ -277,7 +277,7 @@ def corrections_tex(data: dict[str, Any], certs: dict[str, dict]) -> str:
                                     r"\verdict{refuted}: " + fixed, T.text(src), T.text(sev)])
                         + r" \\")
             continue
-        if c["verdict"] == "refuted" and E.exact_sets(c, cert) is None:
+        if c["verdict"] == "refuted" and E.exact_sets(c) is None:
             fixed = reason(c)
         else:
             fixed = correction(c, cert)
@@ -326,10 +326,10 @@ def exact_sets_tex(data: dict[str, Any], certs: dict[str, dict],
                    figures: frozenset[str] = frozenset()) -> str:
     """Per scheme family (a heading row pointing to its overview figure), one row per
     continuity claim: the printed range, Huang's criterion set, where the scheme is certified
-    not to be C^k (exact ends, from ``truth`` or the certificate), where C^k is certified."""
+    not to be C^k (exact ends, from ``truth``), where C^k is certified."""
     families: dict[tuple[str, str], list[str]] = {}
     for c in data["claims"]:
-        sets = E.exact_sets(c, certs.get(c["id"]))
+        sets = E.exact_sets(c)
         if sets is None:
             continue
         scheme = str((certs.get(c["id"]) or {}).get("scheme") or "")
@@ -379,7 +379,7 @@ def worked_tex(data: dict[str, Any], certs: dict[str, dict], proofs: Path) -> st
     cert = certs[claim["id"]]
     path = proofs / claim["certificate"].removeprefix("proofs/")
     digest = hashlib.sha256(path.read_bytes()).hexdigest()
-    sets = E.exact_sets(claim, cert)
+    sets = E.exact_sets(claim)
     refs = cert.get("refutations") or []
     pieces = cert.get("pieces") or []
     words = ", ".join("$T_{%s}$" % "".join(str(e) for e in r.get("word", [])) for r in refs)

@@ -223,14 +223,7 @@ def shown(claim: dict[str, Any], which: str, cert: dict | None) -> str:
                          rf"matrix at the {T.text(str(m['mark']))}}}"
                          for m in cert["matrices"]) + r" (Appendix~\ref{sec:matrices})"
     if which == "derived" and kind == "continuity" and claim.get("truth"):  # undecided named
-        return E.sets_text(E.exact_sets(claim, cert))
-    if which == "derived" and not tex and cert and cert.get("kind") == "continuity":
-        try:
-            typeset = C.certified_tex(cert)
-        except (KeyError, TypeError, ValueError, IndexError, ZeroDivisionError):
-            typeset = None
-        if typeset:
-            return T.math(typeset)
+        return E.sets_text(E.exact_sets(claim))
     if which == "derived" and kind == "row_continuity":
         typeset = row_slices_tex(claim)
         if typeset:

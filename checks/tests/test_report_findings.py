@@ -61,17 +61,6 @@ def test_a_truth_end_outside_the_grammar_is_an_error_naming_it() -> None:
         raise AssertionError("accepted an end that is neither rational nor a root")
 
 
-def test_without_truth_the_sets_come_from_the_continuity_certificate() -> None:
-    cert = {"kind": "continuity", "level": 1, "parameter": "theta",
-            "certified": [["1/100", "1/8"]],
-            "refutations": [{"candidates": [{"poly": ["-1", "5"], "interval": ["1/5", "1/5"]}],
-                             "cells": [{"refuted": False}, {"refuted": True}]}]}
-    sets = E.exact_sets(claim("p:thm3.2", "refuted"), cert)
-    assert sets is not None and sets.source == "certificate"
-    assert E.union_tex(sets.holds) == r"[\frac{1}{100}, \frac{1}{8}]"
-    assert E.union_tex(sets.fails) == r"(\frac{1}{5}, \infty)"
-
-
 def test_corrections_are_ordered_by_severity_with_their_source() -> None:
     d = data(claim("p:a", "erratum", kind="table_row", severity="artefact", source="text",
                    published="2", derived="3"),
