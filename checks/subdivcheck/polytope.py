@@ -63,20 +63,22 @@ def verify_polytope_norm(matrices: Sequence[Sequence[flint.fmpq_mat]], vertices:
                 order.append((e, i, group))
                 images.setdefault(group, []).append((columns[i], denominator))
     norms: dict[str, list[tuple[int, int]]] = {}
-    for group, columns in images.items():
+    for group, columns in images.items():  # (messages formatted only on failure: these loops run per image)
         basis = _ints(group, "basis")
-        _require(len(basis) == n and all(0 <= j < m for j in basis), f"basis {tuple(basis)} is malformed")
+        if len(basis) != n or not all(0 <= j < m for j in basis):
+            raise CertificateError(f"basis {tuple(basis)} is malformed")
         # fraction-free reduced row echelon form of [V_S | N v_i ...]: [s I | A] with V_S X = N v_i ... for X = A / s
         reduced, scale, _ = flint.fmpz_mat([points[j] for j in basis] + [c for c, _ in columns]).transpose().rref(True)
         if not all(reduced[i, i] for i in range(n)):  # a column of V_S without a pivot
             raise CertificateError(f"basis {tuple(basis)} is singular")
         scale = abs(int(scale))
-        norms[group] = [(int(sum(abs(reduced[r, n + k]) for r in range(n))), scale * d)
-                        for k, (_, d) in enumerate(columns)][::-1]
+        norms[group] = [(int(sum(abs(reduced[r, c]) for r in range(n))), scale * d)
+                        for c, (_, d) in enumerate(columns, start=n)][::-1]
     best = (0, 1)  # the largest sum |c|, as numerator and denominator
     for e, i, group in order:
         total, bound = norms[group].pop()
-        _require(total < bound, f"{where}: T_{e} maps vertex {i} to norm {flint.fmpq(total, bound)} >= 1")
+        if total >= bound:
+            raise CertificateError(f"{where}: T_{e} maps vertex {i} to norm {flint.fmpq(total, bound)} >= 1")
         if total * best[1] > best[0] * bound:
             best = (total, bound)
     largest = flint.fmpq(*best)
