@@ -102,7 +102,9 @@ def run(papers: Path, proofs: Path, only: set[str] | None = None, jobs: int = 1,
     progress = Progress("check", groups, enabled=show_progress and len(tasks) > 1)
     claims = []
     if jobs > 1 and len(tasks) > 1:
-        # workers re-read the transcriptions: sympy polynomials do not survive pickling intact
+        # workers get the transcriptions by path: sympy polynomials do not survive pickling intact;
+        # forked workers inherit the parent's (no second parse), spawned ones read them once each
+        _LOADED.update((str(t.path), t) for t in transcriptions)
         chosen = {id(c) for _, c in tasks}
         work = sorted(((t, group) for t in transcriptions
                        for group in check_groups([c for c in t.claims if id(c) in chosen])),
