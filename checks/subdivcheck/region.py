@@ -111,8 +111,15 @@ def degree_bounds(parts: list) -> list[tuple[int, int, int]]:
             for _, a, b in parts]
 
 
-def word_polynomial(parts: list, ranks: list[tuple[int, int, int]], entry: dict, charpolys: dict) -> flint.fmpq_mpoly:
-    """``g`` of a failing word, checked to be ``det(r I - s T_w(x, y))`` with the threshold ``r >= 1``.
+def _powers(top: int, size: int) -> flint.fmpq_mat:
+    """``P[v, i] = v^i`` for ``v = 0..top``, ``i < size``: ``P_x G P_y^T`` holds the values of the polynomial
+    with coefficient matrix ``G`` at the integer points."""
+    return flint.fmpq_mat(top + 1, size, [v**i for v in range(top + 1) for i in range(size)])
+
+
+def word_polynomial(parts: list, ranks: list[tuple[int, int, int]], entry: dict, charpolys: dict) -> flint.fmpq_mat:
+    """``g`` of a failing word (its coefficient matrix ``G[i, j]``, of ``x^i y^j``), checked to be
+    ``det(r I - s T_w(x, y))`` with the threshold ``r >= 1``.
     ``g < 0`` puts an odd number of real eigenvalues of ``s T_w`` above ``r``: ``rho(T_w) > 1``.
 
     Degrees (``ranks`` from ``degree_bounds``): on a line ``(a + t u, b + t v)`` the factors are ``A_e + t N_e``
@@ -126,16 +133,24 @@ def word_polynomial(parts: list, ranks: list[tuple[int, int, int]], entry: dict,
     is identity (lower sets are unisolvent on their points: ``p(0, y) = 0`` there gives ``p = x p'``,
     then induction on ``D_x`` with ``p'(x + 1, y)``). ``charpolys`` caches the characteristic
     polynomials ``chi`` of ``T_w`` at the points (words recur with the other sign and other
-    thresholds): ``det(r I - s T_w) = s^n chi(s r)`` (``s^2 = 1``)."""
+    thresholds): ``det(r I - s T_w) = s^n chi(s r)`` (``s^2 = 1``); ``g`` at all the points is one
+    product (``_powers``)."""
     word, sign, r = [int(e) for e in entry["word"]], int(entry["sign"]), _q(entry["threshold"])
     require(sign in (1, -1) and bool(word) and all(0 <= e < len(parts) for e in word), "malformed failing word")
     require(r >= 1, f"the threshold {r} of word {word} is below 1")
-    g = _context().from_dict({(int(i), int(j)): _q(c) for (i, j), c in entry["g"]})
+    given = {(int(i), int(j)): _q(c) for (i, j), c in entry["g"]}
+    terms = {e: c for e, c in given.items() if c != 0}
+    require(bool(terms), f"the polynomial of word {word} is zero")
+    require(all(i >= 0 and j >= 0 for i, j in terms), f"the polynomial of word {word} has a negative exponent")
     n = parts[0][0].nrows()
     total = min(n * len(word), sum(ranks[e][2] for e in word))
     dx, dy = (min(total, sum(ranks[e][k] for e in word)) for k in (0, 1))
-    require(all(i <= dx and j <= dy and i + j <= total for i, j in g.to_dict()),
+    require(all(i <= dx and j <= dy and i + j <= total for i, j in terms),
             "the word's polynomial has too high a degree")
+    g = flint.fmpq_mat(max(i for i, _ in terms) + 1, max(j for _, j in terms) + 1)
+    for (i, j), c in terms.items():
+        g[i, j] = c
+    values = _powers(dx, g.nrows()) * g * _powers(dy, g.ncols()).transpose()
     for xv in range(dx + 1):
         for yv in range(min(dy, total - xv) + 1):
             key = (tuple(word), xv, yv)
@@ -146,8 +161,8 @@ def word_polynomial(parts: list, ranks: list[tuple[int, int, int]], entry: dict,
                     step = c + a * xv + b * yv
                     m = step if m is None else m * step
                 charpolys[key] = m.charpoly()
-            require(g(flint.fmpq(xv), flint.fmpq(yv)) == charpolys[key](sign * r) * sign**n,  # det(r I - s M)
-                    f"the polynomial of word {word} differs from det(r I - s T_w) at ({xv}, {yv})")
+            if values[xv, yv] != charpolys[key](sign * r) * sign**n:  # det(r I - s M)
+                raise CertificateError(f"the polynomial of word {word} differs from det(r I - s T_w) at ({xv}, {yv})")
     return g
 
 
@@ -158,13 +173,10 @@ def _taylor(degree: int, lo: flint.fmpq, width: flint.fmpq) -> flint.fmpq_mat:
     return flint.fmpq_mat(n, n, [comb(i, r) * lo ** (i - r) * width ** r if r <= i else 0 for r in range(n) for i in range(n)])
 
 
-def on_box(g: flint.fmpq_mpoly, box: list[list[flint.fmpq]]) -> flint.fmpz_mat:
-    """The coefficient matrix ``G[i, j]`` of ``u^i v^j`` in ``c g(x_lo + W_x u, y_lo + W_y v)``, the
-    box mapped to the unit square, with the positive ``c`` that makes it integral (signs are kept)."""
-    terms = g.to_dict()
-    a = flint.fmpq_mat(max(i for i, _ in terms) + 1, max(j for _, j in terms) + 1)
-    for (i, j), c in terms.items():
-        a[i, j] = c
+def on_box(a: flint.fmpq_mat, box: list[list[flint.fmpq]]) -> flint.fmpz_mat:
+    """The coefficient matrix ``G[i, j]`` of ``u^i v^j`` in ``c g(x_lo + W_x u, y_lo + W_y v)`` (``a``
+    the coefficient matrix of ``g``), the box mapped to the unit square, with the positive ``c`` that
+    makes it integral (signs are kept)."""
     (x0, x1), (y0, y1) = box
     numerators, _ = (_taylor(a.nrows() - 1, x0, x1 - x0) * a * _taylor(a.ncols() - 1, y0, y1 - y0).transpose()).numer_denom()
     return numerators

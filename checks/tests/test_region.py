@@ -82,6 +82,14 @@ def _high_term(region: dict) -> None:
     word["g"].append([[max(i for (i, _), _ in word["g"]) + 1, 0], "1"])
 
 
+def _zero_polynomial(region: dict) -> None:
+    _level_with(region, "f")["words"][0]["g"] = [[[0, 0], "0"]]
+
+
+def _negative_exponent(region: dict) -> None:
+    _level_with(region, "f")["words"][0]["g"].append([[-1, 0], "1"])
+
+
 def _failing_cell(region: dict) -> None:
     """A holds cell relabelled as failing by the first word."""
     level = region["levels"][0]
@@ -121,6 +129,8 @@ CORRUPTIONS = {
     "failing product": (_flip_word, "differs from det(r I - s T_w)"),
     "failing polynomial": (_word_coefficient, "differs from det(r I - s T_w)"),
     "failing polynomial degree": (_high_term, "the word's polynomial has too high a degree"),
+    "failing polynomial zero": (_zero_polynomial, "is zero"),
+    "failing polynomial exponent": (_negative_exponent, "has a negative exponent"),
     "failing cell": (_failing_cell, "the word's polynomial is not negative on it"),
     "overlapping cells": (_overlap, "overlaps another"),
     "noncontractive below": (_below_noncontractive, "overlaps a failing cell of level 0 or a noncontractive cell below"),
