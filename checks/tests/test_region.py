@@ -13,6 +13,7 @@ from fractions import Fraction
 
 import flint
 import pytest
+import sympy
 
 from conftest import ROOT
 from subdivcheck import region as region_check
@@ -147,6 +148,14 @@ def test_region_verifies(row: tuple) -> None:
     assert set(field["levels"]) == {"0", "1", "2", "3"}
     assert field["smoothest"] is not None
     assert "tikzpicture" in region_figure({"id": CLAIM, "region": field}, certificate)
+
+
+def test_slice_of_a_symbol_with_another_parameter(row: tuple) -> None:
+    """An axis slice must be a Laurent polynomial in z over QQ[parameter]: a third symbol is named."""
+    scheme, s, free, _ = row
+    other = s + sympy.Symbol("w") * sympy.Symbol("z")
+    with pytest.raises(CertificateError, match=r"the row: not a Laurent polynomial in z over QQ\[alpha2\]: w\*z"):
+        row_smoothness.slice_scheme(scheme, other, free[0], [free[1]], None, "the row")
 
 
 @pytest.mark.parametrize("name", sorted(CORRUPTIONS))

@@ -44,8 +44,8 @@ def slice_scheme(scheme: SchemeEntry, s: sympy.Expr, parameter: sympy.Symbol, ot
     coefficients: dict[int, sympy.Expr] = {}
     for term in sympy.Add.make_args(sympy.expand(s.subs(fixed))):
         c, n = term.as_coeff_exponent(Z)
-        require(n.is_Integer and Z not in c.free_symbols and c.free_symbols <= {parameter},
-                f"{where}: not a Laurent polynomial in z over QQ[{parameter}]: {term}")
+        if not (n.is_Integer and Z not in c.free_symbols and c.free_symbols <= {parameter}):  # (no message formatted per term)
+            raise CertificateError(f"{where}: not a Laurent polynomial in z over QQ[{parameter}]: {term}")
         coefficients[int(n)] = coefficients.get(int(n), 0) + c
     mask = {n: sympy.Poly(c, parameter, domain=sympy.QQ) for n, c in sorted(coefficients.items())
             if sympy.expand(c) != 0}
