@@ -36,12 +36,14 @@ def _require(condition: bool, message: str) -> None:
 
 
 def verify_polytope_norm(matrices: Sequence[Sequence[flint.fmpq_mat]], vertices: Sequence[str],
-                         bases: Sequence[Sequence[str]], gamma: str, where: str) -> flint.fmpq:
+                         bases: Sequence[Sequence[str]], gamma: str, where: str,
+                         reach_one: bool = False) -> flint.fmpq:
     """Verify a polytope-norm certificate: ``matrices[e][k]`` (for the ``e``-th matrix of the family,
     its ``k``-th checked instance: an end, a corner, a Bernstein coefficient), ``vertices`` as
     ``"x1 ... xn"``, ``bases[e][k]`` one comma-separated group of ``n`` vertex indices per vertex, and
-    the claimed ``gamma``; returns ``gamma < 1``, the largest ``sum |c|``. ``where`` names the set of
-    parameters in messages (``"on [lo, hi]"``)."""
+    the claimed ``gamma``; returns ``gamma < 1`` (``<= 1`` with ``reach_one``: the matrices at the end
+    of a closed-end piece), the largest ``sum |c|``. ``where`` names the set of parameters in messages
+    (``"on [lo, hi]"``)."""
     n = matrices[0][0].nrows()
     points = [_ints(v, "vertex") for v in vertices]
     _require(bool(points) and all(len(v) == n for v in points), f"vertices must have {n} coordinates")
@@ -76,7 +78,10 @@ def verify_polytope_norm(matrices: Sequence[Sequence[flint.fmpq_mat]], vertices:
     best = (0, 1)  # the largest sum |c|, as numerator and denominator
     for e, i, group in order:
         total, bound = norms[group].pop()
-        _require(total < bound, f"{where}: T_{e} maps vertex {i} to norm {flint.fmpq(total, bound)} >= 1")
+        if reach_one:
+            _require(total <= bound, f"{where}: T_{e} maps vertex {i} to norm {flint.fmpq(total, bound)} > 1")
+        else:
+            _require(total < bound, f"{where}: T_{e} maps vertex {i} to norm {flint.fmpq(total, bound)} >= 1")
         if total * best[1] > best[0] * bound:
             best = (total, bound)
     largest = flint.fmpq(*best)

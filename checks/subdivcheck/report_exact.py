@@ -169,7 +169,7 @@ def exact_sets(claim: dict[str, Any], cert: dict[str, Any] | None) -> ExactSets 
 def ends_tex(cert: dict[str, Any] | None) -> str:
     """How the ends of the certified set were closed (issue 12), as text-mode LaTeX: each end a
     parametric invariant polytope reaches (its product and number of vertices; the refutation
-    starts there), and each end left undecided with the prover's reason; empty when there is none."""
+    starts there) or a fixed polytope norm (a closed-end piece), and each end left undecided with the prover's reason; empty when there is none."""
     if cert and "ends" not in cert and len(cert.get("slices") or []) == 1:
         cert = cert["slices"][0]
     if not cert:
@@ -181,6 +181,8 @@ def ends_tex(cert: dict[str, Any] | None) -> str:
     closed += [rf"${candidate_end(e['b'], var, False).tex}$ by a parametric polytope in ball arithmetic "
                rf"($T_{{{''.join(str(x) for x in e['word'])}}}$, {len(e['vertices'])} vertices, {len(e['cells'])} cells)"
                for e in cert.get("perturbations") or []]
+    closed += [rf"${candidate_end(e['b'], var, False).tex}$ by a fixed polytope norm, at most 1 there "
+               rf"({len(e['vertices'])} vertices)" for e in cert.get("end_pieces") or []]
     left = [rf"${candidate_end(e['b'], var, False).tex}$ undecided ({T.text(str(e['reason']))})"
             for e in cert.get("open_ends") or []]
     return "; ".join(closed + left)

@@ -232,3 +232,78 @@ def test_six_point_c3_lower_end_is_closed(workspace):
     assert any(piece["hi"]["exact"] == bottom["exact"] and piece["hi"]["closed"] for piece in truth["fails"])
     assert all(float(piece["hi"]["decimal"]) <= float(bottom["decimal"]) or float(piece["lo"]["decimal"])
                > float(bottom["decimal"]) for piece in truth["undecided"])
+
+
+# Closed-end pieces (a fixed polytope norm reaching 1 at a rational end). Pinned facts (the paper, as
+# transcribed): Huang's ternary schemes are C^0 on (0, 2/3) (three-point, Theorem 5), (-1, 1) (four-point,
+# Theorem 6) and up to 13/243 (six-point, Theorem 7); at these ends the difference scheme is degenerate
+# (T_0, T_2 have the eigenvalue 1, T_1 the eigenvalue -1) and the l1 norm of every T_e is 1 there.
+
+
+def _end_piece(d: dict) -> dict:
+    (piece,) = d["end_pieces"]
+    return piece
+
+
+@pytest.mark.parametrize("claim, end", [("thm5.1", "2/3"), ("thm6.1", "-1"), ("thm7.1", "13/243")])
+def test_ternary_c0_ends_are_closed(workspace, claim, end):
+    assert workspace.check(C + claim) == 0
+    entry = workspace.verdicts()[C + claim]
+    assert entry["verdict"] == "confirmed" and entry["truth"]["undecided"] == []
+    ends = [e for piece in entry["truth"]["holds"] for e in (piece["lo"], piece["hi"])]
+    assert any(e["exact"] == end and not e["closed"] for e in ends)
+    assert any(e["exact"] == end and e["closed"] for piece in entry["truth"]["fails"]
+               for e in (piece["lo"], piece["hi"]))
+
+
+def _to_the_upper_end(piece: dict) -> None:
+    """The four-point ternary piece moved to the other end of (-1, 1), where the l1 norm exceeds 1."""
+    piece.update(b={"poly": ["-1", "1"], "interval": ["1", "1"]}, side="hi", c=str(-Fraction(piece["c"])))
+
+
+END_PIECES = {  # name -> (claim, change, the check that must catch it)
+    "a vertex": ("thm5.1", lambda p: p["vertices"].__setitem__(0, "2 0 0"),
+                 "end piece 0 at b = 2/3: T_0 maps vertex 0"),
+    "a basis": ("thm5.1", lambda p: p["bases"][1].__setitem__(1, "0 0 1,0 1 2,0 1 2"),
+                "basis (0, 0, 1) is singular"),
+    "gamma_b": ("thm5.1", lambda p: p.__setitem__("gamma_b", "2"), "gamma end piece 0 at b = 2/3 is 1, not 2"),
+    "gamma": ("thm5.1", lambda p: p.__setitem__("gamma", "1/2"), "2/3] without b is"),
+    "the norm at b above 1": ("thm6.1", _to_the_upper_end, "end piece 0 at b = 1: T_"),
+    "the end b": ("thm5.1", lambda p: p["b"].update(poly=["-7/10", "1"], interval=["7/10", "7/10"], approx="0.7"),
+                  "end piece 0: b is not the lower end of a refuted cell"),
+    "an irrational end": ("thm5.1", lambda p: p["b"].update(poly=["-1/2", "0", "1"], interval=["7/10", "3/4"],
+                                                                   approx="0.707106781186548"),
+                          "end piece 0: the end b must be rational"),
+    "the side": ("thm5.1", lambda p: p.__setitem__("side", "lo"),
+                 "end piece 0: c does not lie on the stated side of b"),
+}
+
+
+@pytest.mark.parametrize("name", sorted(END_PIECES))
+def test_corrupt_end_piece_is_rejected(workspace, capsys, name):
+    claim, change, check = END_PIECES[name]
+    workspace.reject(C + claim, lambda d: change(_end_piece(d)), check, capsys)
+
+
+def _drop_the_piece_at_c(d: dict) -> None:
+    """The certified piece that holds the end piece's ``c`` removed (and the certified union with it)."""
+    c = Fraction(_end_piece(d)["c"])
+    d["pieces"] = [p for p in d["pieces"] if not Fraction(p["interval"][0]) <= c <= Fraction(p["interval"][1])]
+    union: list[list[Fraction]] = []
+    for lo, hi in sorted((Fraction(a), Fraction(b)) for a, b in (p["interval"] for p in d["pieces"])):
+        if union and lo <= union[-1][1]:
+            union[-1][1] = max(union[-1][1], hi)
+        else:
+            union.append([lo, hi])
+    d["certified"] = [[str(lo), str(hi)] for lo, hi in union]
+
+
+def test_an_end_piece_must_start_in_the_certified_set(workspace, capsys):
+    workspace.reject(C + "thm6.1", _drop_the_piece_at_c, "does not start inside a certified piece", capsys)
+
+
+def test_a_dropped_end_piece_leaves_the_end_undecided(workspace):
+    workspace.edit_certificate(C + "thm5.1", lambda d: d["end_pieces"].clear())
+    assert workspace.check(C + "thm5.1") == 0
+    entry = workspace.verdicts()[C + "thm5.1"]
+    assert entry["verdict"] == "open" and entry["truth"]["undecided"]

@@ -73,36 +73,46 @@ def rational_vertices(polytope: np.ndarray) -> list[list[int]]:
 
 
 def verify(ds: DifferenceScheme, lo: Any, hi: Any, vertices: list[list[int]],
-           bases: list[list[list[list[int]]]] | None) -> tuple[Any, list] | None:
-    """Exact check; returns ``(gamma, bases)`` (``bases`` completed by LP where not given), or ``None``."""
+           bases: list[list[list[list[int]]]] | None, reach: int | None = None) -> tuple[Any, Any, list] | None:
+    """Exact check; returns ``(gamma, gamma_reach, bases)`` (``bases`` completed by LP where not given), or
+    ``None``. ``reach``: the index of the Bernstein coefficient whose images may reach norm 1 (the end
+    ``b`` of a closed-end piece; ``gamma_reach`` their largest norm); ``gamma < 1`` is over the others."""
     v = matrix(QQ, vertices).transpose()
     n, m = v.nrows(), v.ncols()
     if v.rank() < n:
         return None
     floats = np.array(v, dtype=float) / SCALE
     inverses: dict[tuple[int, ...], Any] = {}
-    gamma, chosen = QQ(0), []
+    gamma, gamma_reach, chosen = QQ(0), QQ(0), []
     degree = ds.degree if lo != hi else 0
     for e, t in enumerate(ds.matrices):
         per_e = []
         for k, b in enumerate(bernstein(t, lo, hi, degree)):
+            closed = k == reach  # the norm allowed: <= 1 at b, < 1 elsewhere
             per_k = []
             images = b * v
             for i in range(m):
                 x = images.column(i)
                 basis = bases[e][k][i] if bases and len(bases[e]) == degree + 1 else None
                 value = _solve(v, inverses, basis, x) if basis else None
-                if value is None or value >= 1:
+                if value is None or not _within(value, closed):
                     _, support = jsr.minimal_norm(floats, np.array(x, dtype=float) / SCALE)
                     basis = _complete(v, support) if support else None
                     value = _solve(v, inverses, basis, x) if basis else None
-                    if value is None or value >= 1:
+                    if value is None or not _within(value, closed):
                         return None
-                gamma = max(gamma, value)
+                if closed:
+                    gamma_reach = max(gamma_reach, value)
+                else:
+                    gamma = max(gamma, value)
                 per_k.append(list(basis))
             per_e.append(per_k)
         chosen.append(per_e)
-    return gamma, chosen
+    return gamma, gamma_reach, chosen
+
+
+def _within(value: Any, closed: bool) -> bool:
+    return value <= 1 if closed else value < 1
 
 
 def _complete(v: Any, support: list[int]) -> list[int] | None:
@@ -143,8 +153,40 @@ def certify(ds: DifferenceScheme, lo: Any, hi: Any, vertices: list[list[int]],
     result = verify(ds, lo, hi, vertices, bases)
     if result is None:
         return None
-    gamma, chosen = result
+    gamma, _, chosen = result
     return Piece(lo, hi, vertices, chosen, gamma)
+
+
+@dataclass
+class EndPiece:
+    """A closed-end piece: ``piece`` (on the segment between ``c`` and ``b``, its ``gamma < 1`` over the
+    Bernstein coefficients other than ``T_e(b)``) and ``gamma_b = max_e ||T_e(b)||_P <= 1``."""
+    c: Any
+    b: Any  # the rational end, where the JSR reaches 1
+    side: str  # "hi": b above c, "lo": below
+    piece: Piece
+    gamma_b: Any
+
+
+def cross_polytope(n: int) -> list[list[int]]:
+    """The vertices ``e_1 .. e_n`` of the cross-polytope: its norm is ``||x||_1``, and the polytope norm
+    of a matrix its largest column sum of moduli."""
+    return [[int(i == j) for i in range(n)] for j in range(n)]
+
+
+def certify_end(ds: DifferenceScheme, c: Any, b: Any, side: str, vertices: list[list[int]]) -> EndPiece | None:
+    """A fixed polytope norm up to the rational end ``b`` (docs/DESIGN.md, "Exact ends"): ``||T_e(b)||_P
+    <= 1`` and ``< 1`` at the other Bernstein coefficients on the segment, so ``||T_e(t)||_P < 1`` on
+    ``[c, b)`` (``T_e(t)`` a convex combination with weight below 1 on ``T_e(b)``) and the JSR is below 1
+    there, the end itself excluded."""
+    lo, hi = (c, b) if side == "hi" else (b, c)
+    if ds.degree < 1 or not lo < hi:
+        return None
+    result = verify(ds, lo, hi, vertices, None, ds.degree if side == "hi" else 0)
+    if result is None:
+        return None
+    gamma, gamma_b, chosen = result
+    return EndPiece(c, b, side, Piece(lo, hi, vertices, chosen, gamma), gamma_b)
 
 
 def allowed_halfwidth(family: FloatFamily, t: float, polytope: jsr.Polytope) -> float:

@@ -31,7 +31,7 @@ from typing import Any
 import numpy as np
 from sage.all__sagemath_modules import AA, QQ, RIF, PolynomialRing, RealIntervalField, matrix, vector
 
-from . import encode, jsr, perturbation
+from . import contraction, encode, jsr, perturbation
 from .algebraic import RealAlgebraic, real_roots_of, simplest_between
 from .refutation import word_product
 from .transition import DifferenceScheme
@@ -59,7 +59,12 @@ class Segment:
 class Attempt:
     segment: Segment | None = None
     perturbed: Any = None  # a perturbation.Perturbation
+    fixed: contraction.EndPiece | None = None  # a fixed polytope norm <= 1 at b
     reason: str = ""  # why no segment was found
+
+    @property
+    def closed(self) -> bool:
+        return self.segment is not None or self.perturbed is not None or self.fixed is not None
 
 
 def _aa(x: Any) -> Any:
@@ -482,6 +487,10 @@ def close_ends(ds: DifferenceScheme, union: list[tuple[Any, Any]], refutations: 
                                        ("lo", max(below, key=_float, default=None), lo, hi)):
             if b is None:
                 continue
+            fixed = _fixed_norm(ds, b, side, inner)
+            if fixed is not None:
+                result.append(End(b, side, Attempt(fixed=fixed)))
+                continue
             attempt = Attempt(reason=f"not attempted: the transition matrices have order {size} > {MAX_SIZE} "
                                      "(symbolic determinants too large)")
             gap = abs(_float(b) - float(inner))
@@ -498,6 +507,14 @@ def close_ends(ds: DifferenceScheme, union: list[tuple[Any, Any]], refutations: 
                     reason=f"{attempt.reason}; at b: {perturbed.reason}")
             result.append(End(b, side, attempt))
     return result
+
+
+def _fixed_norm(ds: DifferenceScheme, b: RealAlgebraic, side: str, c: Any) -> contraction.EndPiece | None:
+    """A closed-end piece from the certified end ``c`` to a rational ``b`` in the l1 norm (the
+    cross-polytope): it reaches ``b`` where the family is degenerate there (every ``||T_e(b)||_1 <= 1``)."""
+    if not b.is_rational():
+        return None
+    return contraction.certify_end(ds, c, b.rational(), side, contraction.cross_polytope(ds.matrices[0].nrows()))
 
 
 def _toward(b: float, distance: float, side: str, outer: Any) -> Any:

@@ -325,6 +325,16 @@ def _piece(piece: contraction.Piece) -> dict:
             "gamma": encode.rational(piece.gamma)}
 
 
+def _end_piece(end: parametric.End) -> dict:
+    """A closed-end piece (checks/FORMAT.md, "Closed-end pieces"): ``c``, ``b``, ``side``, then the piece's
+    ``vertices``, ``bases`` (``b``'s coefficient included) and ``gamma`` (over the others), and ``gamma_b``."""
+    fixed = end.attempt.fixed
+    piece = _piece(fixed.piece)
+    del piece["interval"]
+    return {"c": encode.rational(fixed.c), "b": encode.algebraic(end.b), "side": end.side, **piece,
+            "gamma_b": encode.rational(fixed.gamma_b)}
+
+
 def _refutation(cells: WordCells, outside: list[int | None]) -> dict:
     return {"word": list(cells.word), "charpoly": encode.poly(cells.charpoly),
             "factors": [{"factor": encode.poly(f), "multiplicity": int(e)} for f, e in cells.factors],
@@ -356,8 +366,9 @@ def certificate(scheme: Scheme, level: int, criterion_cells: list[tuple[Any, Any
         "certified": [[encode.rational(lo), encode.rational(hi)] for lo, hi in merged(cover.pieces)],
         "ends": [parametric.segment_entry(e.attempt.segment) for e in data["ends"] if e.attempt.segment],
         "perturbations": [perturbation.entry(e.attempt.perturbed) for e in data["ends"] if e.attempt.perturbed],
+        "end_pieces": [_end_piece(e) for e in data["ends"] if e.attempt.fixed],
         "open_ends": [{"b": encode.algebraic(e.b), "side": e.side, "reason": e.attempt.reason}
-                      for e in data["ends"] if e.attempt.segment is None and e.attempt.perturbed is None],
+                      for e in data["ends"] if not e.attempt.closed],
     })
     return body
 

@@ -27,12 +27,13 @@ import sympy
 
 from .. import exact, parametric, perturbation
 from ..parametric import simplest_between
-from ..difference import (Difference, difference, divide, mask_polys, not_stable, outside_count, require, scaled,
-                          verify_piece, word_product)
+from ..difference import (Difference, bernstein, difference, divide, mask_polys, not_stable, outside_count, require,
+                          scaled, verify_piece, word_product)
 from ..exact import Algebraic, CertificateError, fq
 from ..expr import Node, ParseError, rational, to_sympy
 from ..local import at_parameter, identical_charpoly
 from ..outcome import Outcome, equals_algebraic, show
+from ..polytope import verify_polytope_norm
 from ..transcription import Claim, SchemeEntry
 from . import kind, verified_once
 from .criterion import parse_set, set_tex
@@ -350,21 +351,62 @@ def verify(scheme: SchemeEntry, certificate: dict) -> dict:
                      for i, entry in enumerate(certificate.get("ends", []))]
     facts["ends"] += [perturbation.verify(d, entry, facts["refuted"], f"perturbation segment {i}")
                       for i, entry in enumerate(certificate.get("perturbations", []))]
+    end_pieces = [verify_end_piece(d, facts, entry, f"end piece {i}")
+                  for i, entry in enumerate(certificate.get("end_pieces", []))]
+    facts["ends"] += end_pieces
+    facts["end_pieces"] = len(end_pieces)
     for i, entry in enumerate(certificate.get("open_ends", [])):
         verify_open_end(facts, entry, f"open end {i}")
     return facts
 
 
+def _refuted_end(facts: dict, b: Algebraic, side: str, where: str) -> None:
+    """``b`` is an end of a refuted cell, on its side: the lower end of a cell above the certified set
+    (``hi``), the upper end of a cell below it (``lo``)."""
+    ends = [cell[0 if side == "hi" else 1] for cell in facts["refuted"]]
+    require(any(e is not None and exact.equal(b, e) for e in ends),
+            f"{where}: b is not the {'lower' if side == 'hi' else 'upper'} end of a refuted cell")
+
+
 def verify_open_end(facts: dict, entry: dict, where: str) -> None:
     """An end left open (``open_ends``: ``b``, ``side``, ``reason``, shown by the report) is an end of a
-    refuted cell, on its side: the lower end of a cell above the certified set (``hi``), the upper end
-    of a cell below it (``lo``)."""
+    refuted cell, on its side."""
     require(entry.get("side") in ("lo", "hi") and isinstance(entry.get("reason"), str) and entry["reason"],
             f"{where}: side must be lo or hi and the reason a non-empty text")
-    b = exact.algebraic(entry["b"])
-    ends = [cell[0 if entry["side"] == "hi" else 1] for cell in facts["refuted"]]
-    require(any(e is not None and exact.equal(b, e) for e in ends),
-            f"{where}: b is not the {'lower' if entry['side'] == 'hi' else 'upper'} end of a refuted cell")
+    _refuted_end(facts, exact.algebraic(entry["b"]), entry["side"], where)
+
+
+def verify_end_piece(d: Difference, facts: dict, entry: dict, where: str) -> parametric.Closed:
+    """A closed-end piece (checks/FORMAT.md, "Closed-end pieces"): a fixed polytope ``P`` with
+    ``||T_e(b)||_P <= 1`` at the rational end ``b`` of a refuted cell and ``< 1`` at the other Bernstein
+    coefficients of ``T_e`` on the segment between ``c`` and ``b``. ``T_e(t)`` is a convex combination of
+    them whose weight on ``T_e(b)`` is below 1 for ``t != b``, so ``||T_e(t)||_P < 1`` and the JSR is
+    below 1 on ``[c, b)`` (``"hi"``) or ``(b, c]`` (``"lo"``); ``b`` itself stays refuted."""
+    try:
+        c, side = fq(exact.q(entry["c"])), str(entry["side"])
+        vertices, bases, gamma, gamma_b = entry["vertices"], entry["bases"], entry["gamma"], entry["gamma_b"]
+    except (KeyError, TypeError, ValueError) as error:
+        raise CertificateError(f"{where}: malformed end piece ({error})") from None
+    b = exact.algebraic(entry.get("b"))
+    require(b.rational is not None, f"{where}: the end b must be rational (the matrices at b are checked exactly)")
+    require(side in ("lo", "hi") and (c < b.rational if side == "hi" else b.rational < c),
+            f"{where}: c does not lie on the stated side of b")
+    _refuted_end(facts, b, side, where)
+    lo, hi = (c, b.rational) if side == "hi" else (b.rational, c)
+    matrices = [bernstein(d, e, lo, hi) for e in range(d.arity)]
+    at_b = len(matrices[0]) - 1 if side == "hi" else 0  # the index of T_e(b) among the coefficients
+    require(isinstance(bases, list) and len(bases) == d.arity and all(
+        isinstance(per_e, list) and len(per_e) == len(m) >= 2 for per_e, m in zip(bases, matrices)),
+        f"{where}: one basis list per Bernstein coefficient of every T_e (b's included)")
+
+    def without_b(items: list) -> list:
+        return [x for k, x in enumerate(items) if k != at_b]
+
+    verify_polytope_norm([[m[at_b]] for m in matrices], vertices, [[per_e[at_b]] for per_e in bases], gamma_b,
+                         f"{where} at b = {b.rational}", reach_one=True)
+    verify_polytope_norm([without_b(m) for m in matrices], vertices, [without_b(per_e) for per_e in bases], gamma,
+                         f"{where} on [{lo}, {hi}] without b")
+    return parametric.Closed(c, b, side, (), len(vertices))
 
 
 def holds_intervals(facts: dict, parts: list[tuple[Fraction, Fraction]]) -> list[tuple[End, End]]:
@@ -462,8 +504,11 @@ def compare(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome:
                 "stable shifts of the basic limit function are not certified for this mask.")
     else:
         verdict = "confirmed" if full else "open"
-        note = (f"JSR < 1 certified on {certified} ({len(facts['pieces'])} polytope pieces, "
-                f"{len(facts['ends'])} parametric end segments); nothing in the published set is refuted. "
+        fixed = facts.get("end_pieces", 0)
+        segments = len(facts["ends"]) - fixed
+        pieces = f", {fixed} closed-end piece{'s' if fixed != 1 else ''}" if fixed else ""
+        note = (f"JSR < 1 certified on {certified} ({len(facts['pieces'])} polytope pieces, {segments} parametric "
+                f"end segment{'s' if segments != 1 else ''}{pieces}); nothing in the published set is refuted. "
                 f"Derived: {derived}.")
         if verdict == "open":
             note += (" The published set is not inside the certified set: the slivers between the certified "
