@@ -29,7 +29,7 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-from sage.all__sagemath_modules import AA, QQ, RIF, PolynomialRing, RealIntervalField, matrix, vector
+from sage.all__sagemath_modules import AA, QQ, QQbar, RIF, PolynomialRing, RealIntervalField, matrix, vector
 
 from . import contraction, encode, jsr, perturbation
 from .algebraic import RealAlgebraic, real_roots_of, simplest_between
@@ -504,7 +504,7 @@ def close_ends(ds: DifferenceScheme, union: list[tuple[Any, Any]], refutations: 
             if attempt.segment is None:
                 perturbed = _perturbed(ds, b, side, inner, refutations)
                 attempt = perturbed if perturbed.perturbed is not None else Attempt(
-                    reason=f"{attempt.reason}; at b: {perturbed.reason}")
+                    reason=f"{attempt.reason}; at b: {perturbed.reason}{_fixed_norm_reason(ds, b)}")
             result.append(End(b, side, attempt))
     return result
 
@@ -515,6 +515,57 @@ def _fixed_norm(ds: DifferenceScheme, b: RealAlgebraic, side: str, c: Any) -> co
     if not b.is_rational():
         return None
     return contraction.certify_end(ds, c, b.rational(), side, contraction.cross_polytope(ds.matrices[0].nrows()))
+
+
+def _fixed_norm_reason(ds: DifferenceScheme, b: RealAlgebraic) -> str:
+    """Why no fixed norm reaches a rational end ``b`` (empty for an irrational one): the l1 norm of the
+    ``T_e(b)`` (exact), and where it applies, that no quadratic norm has every ``||T_e(b)||_Q <= 1``."""
+    if not b.is_rational():
+        return ""
+    mats = [m.apply_map(lambda x: QQ(x(b.rational()))) for m in ds.matrices]
+    l1 = max(sum(abs(x) for x in column) for m in mats for column in m.columns())
+    text = f"; fixed norms: max_e ||T_e(b)||_1 = {l1}"
+    if no_quadratic_norm(mats):
+        text += (", and no quadratic norm has every ||T_e(b)||_Q <= 1 (each symmetric Q mapping the "
+                 "eigenvectors of the eigenvalues +-1 of the T_e(b) to left eigenvectors is singular)")
+    return text
+
+
+def no_quadratic_norm(mats: list[Any]) -> bool:
+    """Whether no ``Q > 0`` has ``T^T Q T <= Q`` for every ``T`` of ``mats`` (exact; ``False``: not shown).
+    If ``T v = s v`` with ``s = +-1``, then ``v^T (Q - T^T Q T) v = 0``, so the positive semidefinite
+    ``Q - T^T Q T`` annihilates ``v`` and ``Q v = s T^T Q v``: ``Q`` maps the right eigenspace of ``s`` into the
+    left one. Shown where every eigenvalue of modulus 1 of each ``T`` is ``+-1`` and every symmetric ``Q``
+    doing so for all of them is singular (their kernels share a vector)."""
+    n = mats[0].nrows()
+    pairs = []
+    for m in mats:
+        chi = m.charpoly()
+        unit = [(QQ(r), k) for r, k in chi.roots(AA) if abs(r) == 1]
+        if sum(k for _, k in unit) != sum(k for r, k in chi.roots(QQbar) if abs(r) == 1):
+            return False  # a complex eigenvalue on the unit circle
+        for s, _ in unit:
+            right, left = (m - s).right_kernel().basis(), (m - s).left_kernel().basis()
+            pairs += [(v, left) for v in right]
+    if not pairs:
+        return False
+    entries = [(i, j) for i in range(n) for j in range(i, n)]
+    extra = sum(len(left) for _, left in pairs)
+    rows = []  # unknowns: Q_ij (i <= j), then alpha_k: Q v - sum_k alpha_k l_k = 0 for each pair
+    offset = len(entries)
+    for v, left in pairs:
+        for r in range(n):
+            row = [0] * (len(entries) + extra)
+            for c in range(n):
+                row[entries.index((min(r, c), max(r, c)))] += v[c]
+            for k, l in enumerate(left):
+                row[offset + k] = -l[r]
+            rows.append(row)
+        offset += len(left)
+    solutions = matrix(QQ, rows).right_kernel().basis()
+    stacked = [row for x in solutions
+               for row in matrix(QQ, n, n, lambda i, j: x[entries.index((min(i, j), max(i, j)))]).rows()]
+    return not stacked or matrix(QQ, stacked).rank() < n
 
 
 def _toward(b: float, distance: float, side: str, outer: Any) -> Any:
