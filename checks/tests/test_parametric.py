@@ -307,3 +307,20 @@ def test_a_dropped_end_piece_leaves_the_end_undecided(workspace):
     assert workspace.check(C + "thm5.1") == 0
     entry = workspace.verdicts()[C + "thm5.1"]
     assert entry["verdict"] == "open" and entry["truth"]["undecided"]
+
+
+@pytest.mark.sage
+def test_no_quadratic_norm_is_shown_only_where_none_exists():
+    """Hand-checked: ``diag(1, 1/2)`` and ``diag(-1, 1/3)`` are non-expanding in the Euclidean norm; for
+    ``[[1, 1], [0, 0]]`` and ``[[0, 0], [1, 1]]`` (eigenvalue 1, right eigenvectors ``e_1``, ``e_2``, both left
+    eigenvectors ``(1, 1)``) every ``Q`` with ``Q e_i`` a multiple of ``(1, 1)`` is a multiple of the
+    all-ones matrix, singular; their l1 norm is 1 all the same."""
+    import sys
+    from pathlib import Path
+
+    sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "sage"))
+    from sage.all__sagemath_modules import QQ, matrix
+    from subdivlib.parametric import no_quadratic_norm
+
+    assert not no_quadratic_norm([matrix(QQ, [[1, 0], [0, QQ(1) / 2]]), matrix(QQ, [[-1, 0], [0, QQ(1) / 3]])])
+    assert no_quadratic_norm([matrix(QQ, [[1, 1], [0, 0]]), matrix(QQ, [[0, 0], [1, 1]])])

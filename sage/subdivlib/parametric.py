@@ -504,7 +504,7 @@ def close_ends(ds: DifferenceScheme, union: list[tuple[Any, Any]], refutations: 
             if attempt.segment is None:
                 perturbed = _perturbed(ds, b, side, inner, refutations)
                 attempt = perturbed if perturbed.perturbed is not None else Attempt(
-                    reason=f"{attempt.reason}; at b: {perturbed.reason}{_fixed_norm_reason(ds, b)}")
+                    reason=f"{attempt.reason}; at b: {perturbed.reason}{_fixed_norm_reason(ds, b, inner)}")
             result.append(End(b, side, attempt))
     return result
 
@@ -517,14 +517,20 @@ def _fixed_norm(ds: DifferenceScheme, b: RealAlgebraic, side: str, c: Any) -> co
     return contraction.certify_end(ds, c, b.rational(), side, contraction.cross_polytope(ds.matrices[0].nrows()))
 
 
-def _fixed_norm_reason(ds: DifferenceScheme, b: RealAlgebraic) -> str:
-    """Why no fixed norm reaches a rational end ``b`` (empty for an irrational one): the l1 norm of the
-    ``T_e(b)`` (exact), and where it applies, that no quadratic norm has every ``||T_e(b)||_Q <= 1``."""
+def _l1(ds: DifferenceScheme, t: Any) -> Any:
+    """``max_e ||T_e(t)||_1``, the largest column sum of moduli (exact)."""
+    return max(sum(abs(x(t)) for x in column) for m in ds.matrices for column in m.columns())
+
+
+def _fixed_norm_reason(ds: DifferenceScheme, b: RealAlgebraic, c: Any) -> str:
+    """Why no fixed norm reaches a rational end ``b`` from the certified end ``c`` (empty for an irrational
+    ``b``): the l1 norm of the ``T_e`` at ``b`` (and at ``c`` where it is at most 1 at ``b``), and where it
+    applies, that no quadratic norm has every ``||T_e(b)||_Q <= 1``."""
     if not b.is_rational():
         return ""
     mats = [m.apply_map(lambda x: QQ(x(b.rational()))) for m in ds.matrices]
-    l1 = max(sum(abs(x) for x in column) for m in mats for column in m.columns())
-    text = f"; fixed norms: max_e ||T_e(b)||_1 = {l1}"
+    l1 = _l1(ds, b.rational())
+    text = f"; fixed norms: max_e ||T_e(b)||_1 = {l1}" + (f", {_l1(ds, c)} at c = {c}" if l1 <= 1 else "")
     if no_quadratic_norm(mats):
         text += (", and no quadratic norm has every ||T_e(b)||_Q <= 1 (each symmetric Q mapping the "
                  "eigenvectors of the eigenvalues +-1 of the T_e(b) to left eigenvectors is singular)")
