@@ -39,6 +39,7 @@ from .transition import DifferenceScheme
 THRESHOLD = 1e-2  # an image whose polytope norm at b exceeds 1 - THRESHOLD becomes a vertex
 MAX_VERTICES = 80
 PREC = 53  # bits of the balls (the checker uses the same)
+RADIUS_SCALES = (1, 2, 4)  # the Krawczyk box: the floats' variation of the eigenpair on the cell, then wider
 MAX_CUTS = 16  # sub-intervals of [c, b] (a first-order cell costs the checker 10-130 ms, by the polytope's size)
 UNIT = QQ(1) / 64  # the constant roots: UNIT times the unit vectors
 QQx = PolynomialRing(QQ, "x")
@@ -375,7 +376,10 @@ def close(ds: DifferenceScheme, b: Any, b_float: float, c: Any, side: str, word:
 
     def holds(start: Any, end: Any) -> tuple[list[Any], Any] | None:
         centre, radius = eigen_centre(ds, word, column, min(start, end), max(start, end))
-        return (centre, radius) if cell_holds(balls, segment, start, end, centre, radius) else None
+        for scale in RADIUS_SCALES:
+            if cell_holds(balls, segment, start, end, centre, radius * scale):
+                return centre, radius * scale
+        return None
 
     saved, flint.ctx.prec = flint.ctx.prec, PREC
     try:
