@@ -175,10 +175,10 @@ def cross_polytope(n: int) -> list[list[int]]:
 
 
 def certify_end(ds: DifferenceScheme, c: Any, b: Any, side: str, vertices: list[list[int]]) -> EndPiece | None:
-    """A fixed polytope norm up to the rational end ``b`` (docs/DESIGN.md, "Exact ends"): ``||T_e(b)||_P
-    <= 1`` and ``< 1`` at the other Bernstein coefficients on the segment, so ``||T_e(t)||_P < 1`` on
-    ``[c, b)`` (``T_e(t)`` a convex combination with weight below 1 on ``T_e(b)``) and the JSR is below 1
-    there, the end itself excluded."""
+    """A fixed polytope norm up to the rational end ``b`` (docs/DESIGN.md, "The exact smoothness
+    criterion"): ``||T_e(b)||_P <= 1`` and ``< 1`` at the other Bernstein coefficients on the segment, so
+    ``||T_e(t)||_P < 1`` on ``[c, b)`` (``T_e(t)`` a convex combination with weight below 1 on ``T_e(b)``)
+    and the JSR is below 1 there, the end itself excluded."""
     lo, hi = (c, b) if side == "hi" else (b, c)
     if ds.degree < 1 or not lo < hi:
         return None
