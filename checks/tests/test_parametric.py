@@ -324,3 +324,16 @@ def test_no_quadratic_norm_is_shown_only_where_none_exists():
 
     assert not no_quadratic_norm([matrix(QQ, [[1, 0], [0, QQ(1) / 2]]), matrix(QQ, [[-1, 0], [0, QQ(1) / 3]])])
     assert no_quadratic_norm([matrix(QQ, [[1, 1], [0, 0]]), matrix(QQ, [[0, 0], [1, 1]])])
+
+
+def test_six_point_c2_lower_end_is_closed(workspace):
+    """Pinned fact (Deslauriers and Dubuc; the six-point family at theta = 0 is their four-point scheme,
+    Hoelder exponent exactly 2, so not C^2 there): the C^2 set starts at 0, open, with nothing undecided
+    next to it, and the cited C^2 range (0, 1/50) (Weissman) lies inside it."""
+    assert workspace.check(C + "thm4.3", C + "sec2.2.weissman_c2") == 0
+    v = workspace.verdicts()
+    truth = v[C + "thm4.3"]["truth"]
+    bottom = min(truth["holds"], key=lambda piece: float(piece["lo"]["decimal"]))["lo"]
+    assert (bottom["exact"], bottom["closed"]) == ("0", False)
+    assert any(piece["hi"]["exact"] == "0" and piece["hi"]["closed"] for piece in truth["fails"])
+    assert truth["undecided"] == [] and v[C + "sec2.2.weissman_c2"]["verdict"] == "confirmed"
