@@ -78,11 +78,14 @@ def conclusion(note: str | None) -> str:
 
 def grouped(claims: list[dict[str, Any]]) -> str:
     """Links to several claims by their locations, with their number; a first part common to
-    all locations is said once ("Section 4: Table 1, row 2; Table 1, row 3 (2 claims)")."""
+    all locations is said once ("Section 4: Table 1, row 2; Table 1, row 3 (2 claims)"), and a place
+    several claims share is linked once."""
     heads = [location_head(c) for c in claims]
     first = {h.split(", ", 1)[0] for h in heads}
     common = len(claims) > 1 and len(first) == 1 and all(", " in h for h in heads)
-    links = [link(c, T.text(h.split(", ", 1)[1] if common else h)) for c, h in zip(claims, heads)]
+    distinct = {h: c for c, h in reversed(list(zip(claims, heads)))}  # one link per place, the first claim
+    links = [link(c, T.text(h.split(", ", 1)[1] if common else h)) for h, c in
+             sorted(distinct.items(), key=lambda hc: heads.index(hc[0]))]
     return ((T.text(first.pop()) + ": " + "; ".join(links)) if common else ", ".join(links)) \
         + f" ({len(claims)} claim{'s' if len(claims) > 1 else ''})"
 
@@ -97,29 +100,32 @@ def reason(claim: dict[str, Any]) -> str:
 
 
 def claim_lines(claims: list[dict[str, Any]], certs: dict[str, dict]) -> list[str]:
-    """The refuted statements (with their exact true sets, or their counterexample), the
-    central statements (Theorems 1 and 2 both ways, Step 4, Remark 1: kinds sufficiency,
+    """The refuted statements (with their exact true sets, or their counterexample), the open
+    statements with exact sets (what is known, and the undecided sliver), the central statements (Theorems 1 and 2 both ways, Step 4, Remark 1: kinds sufficiency,
     necessity and romani) with their verdicts and reasons, the other statements of
     equivalence ("iff"), and the errata that change a result;
-    refutations of one kind and section without exact sets form one line."""
+    refuted (or open) claims of one kind and section without exact sets form one line."""
     lines, groups = [], {}
-    order = sorted(claims, key=lambda c: (not (c["verdict"] == "refuted" and "truth" in c),
+    order = sorted(claims, key=lambda c: (not (c["verdict"] in ("refuted", "open") and "truth" in c),
+                                          c["verdict"] == "open",
                                           c["kind"] not in CENTRAL_KINDS, c["kind"] == "romani",
                                           not place(c["id"]).startswith("thm")))
     for c in order:
-        sets = E.exact_sets(c) if c["verdict"] == "refuted" else None
+        sets = E.exact_sets(c) if c["verdict"] in ("refuted", "open") else None
         head = rf"\verdict{{{c['verdict']}}} {link(c, T.text(location_head(c)))}: "
-        if sets is not None:
+        if sets is not None and c["verdict"] == "open":  # what is left undecided, and where
+            lines.append(head + rf"{T.text(c['statement'])} Known: {E.sets_text(sets)}.")
+        elif sets is not None:
             lines.append(head + rf"{T.text(c['statement'])} True: {E.sets_text(sets)}.")
         elif c["kind"] in CENTRAL_KINDS:
             lines.append(head + T.text(first_sentence(c["statement"])) + " " + reason(c))
         elif re.search(r"\biff\b|if and only if", c["statement"]):
             lines.append(head + T.text(re.sub(r"\s*\([^()]*\)\.?$", "",
                                               first_sentence(c["statement"]))))
-        elif c["verdict"] == "refuted":
-            groups.setdefault((c["kind"], location_head(c).split(",")[0]), []).append(c)
-    for (kind, head), members in groups.items():
-        lines.append(rf"\verdict{{refuted}} {T.text(head)}: "
+        elif c["verdict"] in ("refuted", "open"):
+            groups.setdefault((c["verdict"], c["kind"], location_head(c).split(",")[0]), []).append(c)
+    for (verdict, kind, head), members in groups.items():
+        lines.append(rf"\verdict{{{verdict}}} {T.text(head)}: "
                      rf"{T.text(first_sentence(members[0]['statement']))} "
                      rf"{reason(members[0])} In {grouped(members)}."
                      + (" Their exact sets, one per axis slice of the free parameters, are in "

@@ -86,6 +86,19 @@ def test_refutations_without_sets_form_one_row_and_one_finding() -> None:
     assert sum("a relabelling" in ln for ln in lines) == 1  # the note's conclusion, once
 
 
+def test_open_claims_are_key_findings_with_what_is_known() -> None:
+    """An open continuity claim says what is certified and where it is undecided; open claims of
+    one place without sets form one line that links the place once."""
+    d = data(claim("p:thm3.1", "open", truth=TRUTH),
+             *(claim(f"p:table5.row3.{w}", "open", kind="table_row", location="Section 4, Table 5, row 3",
+                     note="The cell cannot be read in the source text; more.") for w in ("alphas", "form")))
+    lines = dict(K.findings(d, {}))["p"]
+    known = [ln for ln in lines if "Theorem 3, item 2" in ln]
+    assert len(known) == 1 and "Known:" in known[0] and "undecided on" in known[0]
+    row = [ln for ln in lines if "cannot be read" in ln]
+    assert len(row) == 1 and row[0].count("Table 5, row 3") == 1 and "(2 claims)" in row[0]
+
+
 def test_central_refutations_stand_alone_with_their_counterexample() -> None:
     witness = "four_point at theta = 1/5: Step 4 holds at level 1"
     d = data(*(claim(f"p:thm1.{d}", "refuted", kind="sufficiency", location=f"Theorem {d}",
