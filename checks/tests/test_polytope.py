@@ -36,3 +36,10 @@ def test_norm_of_a_contraction():
 def test_a_bad_certificate_names_its_check(matrices, vertices, bases, gamma, message):
     with pytest.raises(CertificateError, match=message):
         verify_polytope_norm(matrices, vertices, bases, gamma, "at t = 0")
+
+
+def test_reach_one_allows_norm_one_only():
+    """``reach_one`` (the matrices at a closed end): norm exactly 1 passes, above 1 is named."""
+    assert verify_polytope_norm([[SHEAR]], VERTICES, BASES, "1", "at t = 1", reach_one=True) == 1
+    with pytest.raises(CertificateError, match=r"at t = 1: T_0 maps vertex 0 to norm 3/2 > 1"):
+        verify_polytope_norm([[mat([["1", "1"], ["1/2", "0"]])]], VERTICES, BASES, "3/2", "at t = 1", reach_one=True)
