@@ -4,7 +4,8 @@ For each kind of certificate (one certificate per claim kind, the first claim of
 or all with ``--all``), every *field kind* (a JSON path with the list indices left out, e.g.
 ``pieces[].gamma``) that holds a number (an integer, a rational string ``"p/q"``, a decimal, or a
 string of space-separated rationals such as a polytope vertex) is changed once, at its first
-occurrence: the numerator plus one. The changed certificate is checked alone, in this process:
+occurrence: the numerator plus one. The changed certificate is checked alone (in a worker
+process, one per core):
 
 - ``caught``: the check failed with a message naming a check ("does not verify");
 - ``defect``: the check crashed (reported as a checker defect: caught, but by no check);
@@ -13,13 +14,15 @@ occurrence: the numerator plus one. The changed certificate is checked alone, in
   certificate is still a valid proof (a polytope vertex, a cover's end); the kind's owner decides.
 
 Usage: ``PYTHONPATH=checks python bench/mutation_sweep.py [--kinds K1,K2] [--all] [--timeout S]
-[--json FILE]``; prints one line per mutant and a summary per kind (survivors listed).
+[--json FILE] [--jobs N]``; prints one line per mutant and a summary per kind (survivors listed).
 """
 from __future__ import annotations
 
 import argparse
 import copy
 import json
+import multiprocessing
+import os
 import re
 import signal
 import sys
@@ -134,12 +137,52 @@ def classify(status: str, result: Any, original: dict) -> str:
     return "survived" if same else "changed"
 
 
+_SHARED: dict[str, Any] = {}  # the chosen claims and the timeout, in this process and each worker
+
+
+def _share(chosen: list, timeout: int) -> None:
+    _SHARED.update(chosen=chosen, timeout=timeout)
+
+
+def _run_task(task: tuple[int, str | None, dict]) -> tuple[str, Any, float]:
+    """Check one certificate (as committed, or a mutant) of the chosen claim ``task[0]``."""
+    t, claim, _ = _SHARED["chosen"][task[0]]
+    start = time.monotonic()
+    status, result = check(claim, verdicts.schemes_of(claim, t.schemes), task[2], _SHARED["timeout"])
+    return status, result, round(time.monotonic() - start, 2)
+
+
+def _collect(tasks: list[tuple[int, str | None, dict]], outputs: Iterator[tuple[str, Any, float]]
+             ) -> tuple[list[dict] | None, dict]:
+    """The rows of the mutants, printed as they come; ``None`` if a committed certificate fails."""
+    results: list[dict] = []
+    by_kind: dict = defaultdict(lambda: defaultdict(list))
+    original: Any = None
+    for (index, kind, _), (status, result, seconds) in zip(tasks, outputs):
+        claim = _SHARED["chosen"][index][1]
+        if kind is None:
+            if status != "ok":
+                print(f"{claim.id}: the committed certificate does not check: {result}", file=sys.stderr)
+                return None, by_kind
+            original = result
+            continue
+        outcome = classify(status, result, original)
+        results.append({"claim": claim.id, "kind": claim.kind, "field": kind, "outcome": outcome,
+                        "message": result if status == "error" else None, "seconds": seconds})
+        by_kind[claim.kind][outcome].append(kind)
+        print(f"{outcome:8s} {claim.id} {kind}" + (f"  [{result[-90:]}]" if status == "error" else ""),
+              flush=True)
+    return results, by_kind
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--kinds", help="comma-separated claim kinds (default: every kind)")
     parser.add_argument("--all", action="store_true", help="every certificate of a kind, not the first")
     parser.add_argument("--timeout", type=int, default=120, help="seconds per mutant")
     parser.add_argument("--json", type=Path, help="write the results here")
+    parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1,
+                        help="worker processes (default: one per core)")
     args = parser.parse_args(argv)
     claims = sorted(((t, c) for path in sorted((ROOT / "checks" / "papers").glob("*.toml"))
                      for t in [load(path)] for c in t.claims), key=lambda tc: tc[1].id)
@@ -151,13 +194,11 @@ def main(argv: list[str] | None = None) -> int:
             continue
         seen.add(c.kind)
         chosen.append((t, c, json.loads(path.read_text())))
-    results, by_kind = [], defaultdict(lambda: defaultdict(list))
-    for t, claim, data in chosen:
-        scheme = verdicts.schemes_of(claim, t.schemes)
-        status, original = check(claim, scheme, data, args.timeout)
-        if status != "ok":
-            print(f"{claim.id}: the committed certificate does not check: {original}", file=sys.stderr)
-            return 1
+    # each chosen certificate as committed, then its mutants: one check each, in forked workers
+    # with --jobs > 1; the results come back in this order, so the output does not depend on --jobs
+    tasks: list[tuple[int, str | None, dict]] = []
+    for index, (_, _, data) in enumerate(chosen):
+        tasks.append((index, None, data))
         first: dict[str, Path_] = {}
         for path, _ in numeric_leaves(data):
             first.setdefault(field_kind(path), path)
@@ -167,16 +208,15 @@ def main(argv: list[str] | None = None) -> int:
             for p in path:
                 old = old[p]
             set_at(mutant, path, bump(old))
-            start = time.monotonic()
-            status, result = check(claim, scheme, mutant, args.timeout)
-            outcome = classify(status, result, original)
-            row = {"claim": claim.id, "kind": claim.kind, "field": kind, "outcome": outcome,
-                   "message": result if status == "error" else None,
-                   "seconds": round(time.monotonic() - start, 2)}
-            results.append(row)
-            by_kind[claim.kind][outcome].append(kind)
-            print(f"{outcome:8s} {claim.id} {kind}" + (f"  [{result[-90:]}]" if status == "error" else ""),
-                  flush=True)
+            tasks.append((index, kind, mutant))
+    _share(chosen, args.timeout)
+    if args.jobs > 1:
+        with multiprocessing.get_context("fork").Pool(args.jobs, _share, (chosen, args.timeout)) as pool:
+            results, by_kind = _collect(tasks, pool.imap(_run_task, tasks))
+    else:
+        results, by_kind = _collect(tasks, map(_run_task, tasks))
+    if results is None:
+        return 1
     print("\nper kind: caught / defect / changed / survived / timeout; survivors listed")
     for kind, outcomes in sorted(by_kind.items()):
         counts = " / ".join(str(len(outcomes.get(o, []))) for o in

@@ -1,12 +1,14 @@
-"""Shared fixtures: a private copy of the transcriptions and certificates for each test, and a
-runner for the checker's command line."""
+"""Shared fixtures: a private copy of the transcriptions and certificates for each test, a
+runner for the checker's command line, and the mutation sweep started in the background."""
 from __future__ import annotations
 
 import importlib.util
 import json
 import os
 import shutil
+import subprocess
 import sys
+import tempfile
 from pathlib import Path
 from typing import Callable
 
@@ -134,3 +136,42 @@ def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
         for tool, present in HAVE.items():
             if item.get_closest_marker(tool) and not present:
                 item.add_marker(pytest.mark.skip(reason=f"{tool} is not installed"))
+
+
+SWEEP = [sys.executable, str(ROOT / "bench" / "mutation_sweep.py")]
+_background: list[tuple[subprocess.Popen, Path]] = []  # the sweep started for this session, its folder
+
+
+def pytest_collection_finish(session: pytest.Session) -> None:
+    """When the session runs the mutation sweep's tests (marked ``slow``), start the sweep
+    (bench/mutation_sweep.py, one worker) at once in a process of its own: most tests use one core,
+    so it runs beside them on the other; its tests wait for it (``sweep_result``)."""
+    if session.config.option.collectonly or not any(
+            item.path.name == "test_mutation_sweep.py" and item.get_closest_marker("slow")
+            for item in session.items):
+        return
+    folder = Path(tempfile.mkdtemp(prefix="subdivcheck-sweep-"))
+    with (folder / "stderr").open("w") as log:
+        process = subprocess.Popen([*SWEEP, "--jobs", "1", "--json", str(folder / "sweep.json")],
+                                   stdout=subprocess.DEVNULL, stderr=log)
+    _background.append((process, folder))
+
+
+def sweep_result(folder: Path, timeout: float) -> tuple[int, str, Path]:
+    """The sweep's exit status, stderr and JSON file: the background sweep's, or (when the session
+    did not start one) a sweep run now in ``folder`` with one worker per core."""
+    if not _background:
+        run = subprocess.run([*SWEEP, "--json", str(folder / "sweep.json")], capture_output=True,
+                             text=True, timeout=timeout)
+        return run.returncode, run.stderr, folder / "sweep.json"
+    process, folder = _background[0]
+    return process.wait(timeout=timeout), (folder / "stderr").read_text(), folder / "sweep.json"
+
+
+def pytest_sessionfinish(session: pytest.Session) -> None:
+    """Stop the background sweep if it still runs (the session ended early); remove its folder."""
+    for process, folder in _background:
+        if process.poll() is None:
+            process.kill()
+            process.wait()
+        shutil.rmtree(folder, ignore_errors=True)

@@ -22,6 +22,9 @@ Literature values (each test names its source; none is taken from this code's ou
 """
 from __future__ import annotations
 
+import contextlib
+import functools
+import io
 import json
 import math
 import os
@@ -37,6 +40,25 @@ ENV = {**os.environ, "PYTHONPATH": str(ROOT / "checks"), "DOT_SAGE": str(ROOT / 
 
 
 def run(*args: str) -> subprocess.CompletedProcess:
+    """``subdivcheck ARGS``: ``check`` (the checker alone) in this process, ``analyze`` (which runs the
+    prover in a subprocess) as a command, once per session for the same arguments (the answers are
+    deterministic; a run that writes a file is never shared, its path is the test's own)."""
+    if args[0] == "check":
+        return _check_here(args)
+    return _analyze(args)
+
+
+def _check_here(args: tuple[str, ...]) -> subprocess.CompletedProcess:
+    from subdivcheck import cli
+
+    out, err = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        status = cli.main(list(args))
+    return subprocess.CompletedProcess(["subdivcheck", *args], status, out.getvalue(), err.getvalue())
+
+
+@functools.cache
+def _analyze(args: tuple[str, ...]) -> subprocess.CompletedProcess:
     return subprocess.run([sys.executable, "-m", "subdivcheck.cli", *args], env=ENV, capture_output=True,
                           text=True, timeout=600)
 

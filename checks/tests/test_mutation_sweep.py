@@ -6,7 +6,6 @@ until then, and fail loudly (strict) once they pass."""
 from __future__ import annotations
 
 import json
-import subprocess
 import sys
 import warnings
 from collections import defaultdict
@@ -14,15 +13,14 @@ from pathlib import Path
 
 import pytest
 
-from conftest import ROOT
+from conftest import ROOT, sweep_result
 
 
 @pytest.fixture(scope="module")
 def sweep(tmp_path_factory: pytest.TempPathFactory) -> list[dict]:
-    out = tmp_path_factory.mktemp("sweep") / "sweep.json"
-    run = subprocess.run([sys.executable, str(ROOT / "bench" / "mutation_sweep.py"), "--json", str(out)],
-                         capture_output=True, text=True, timeout=3600)
-    assert run.returncode == 0, run.stderr[-3000:]
+    """The sweep's rows (conftest starts it in the background when the session begins)."""
+    status, stderr, out = sweep_result(tmp_path_factory.mktemp("sweep"), timeout=3600)
+    assert status == 0, stderr[-3000:]
     return json.loads(out.read_text())
 
 

@@ -131,7 +131,10 @@ def test_progress_can_be_silent() -> None:
 
 
 def _copy_of_the_repository(target: Path) -> None:
-    """The tracked files (modification times kept, so nothing looks newer than it is) and the venv."""
+    """The tracked files (modification times kept, so nothing looks newer than it is) and the venv.
+    The figures of the repository's own report (`make test` builds it first) are copied too: the
+    report reuses a figures PDF only when its sources hash the same (report.build_figures), so they
+    save a pdflatex run and change nothing else; without them the figures are built here."""
     files = subprocess.run(["git", "ls-files"], cwd=ROOT, capture_output=True, text=True, check=True).stdout
     for name in files.splitlines():
         (target / name).parent.mkdir(parents=True, exist_ok=True)
@@ -139,6 +142,8 @@ def _copy_of_the_repository(target: Path) -> None:
     (target / ".venv").symlink_to((ROOT / ".venv").resolve())
     (target / "build").mkdir()
     (target / "build" / "derive.stamp").touch()  # proofs/ are the committed derivation (make reproduce)
+    if (ROOT / "build" / "figures" / "figures.sha256").is_file():
+        shutil.copytree(ROOT / "build" / "figures", target / "build" / "figures")
 
 
 @pytest.mark.tex
