@@ -104,10 +104,15 @@ reproduce: $(STAMP)
 	diff -r proofs "$$tmp" && echo "reproduce: proofs/ re-derived byte for byte" && \
 	mkdir -p build && touch build/derive.stamp  # proofs/ are now known to be the current derivation
 
+# pytest in two processes, one per core: the tests needing Sage (their output printed when they end)
+# beside all the others; the target fails if either fails.
 test: setup tex
 	@$(MAKE) --no-print-directory reproduce
 	@$(MAKE) --no-print-directory verify
-	@$(PY) -m pytest -q checks/tests
+	@log=build/test-sage.log; status=0; \
+	$(PY) -m pytest -q -p no:cacheprovider -m sage checks/tests > $$log 2>&1 & sage=$$!; \
+	$(PY) -m pytest -q -m 'not sage' checks/tests || status=1; \
+	wait $$sage || status=1; echo "the tests needing Sage ($$log):"; cat $$log; exit $$status
 
 # The checker and the report's pure functions: no Sage, no TeX, no sweep (markers in pytest.ini).
 test-fast: $(STAMP)
