@@ -1,7 +1,9 @@
 """Shared fixtures: a private copy of the transcriptions and certificates for each test, a
-runner for the checker's command line, and the mutation sweep started in the background."""
+runner for the checker's command line (each transcription text loaded once per session), and the
+mutation sweep started in the background."""
 from __future__ import annotations
 
+import dataclasses
 import importlib.util
 import json
 import os
@@ -20,7 +22,25 @@ sys.path.insert(0, str(ROOT / "checks"))
 os.environ.setdefault("SOURCE_DATE_EPOCH", "946684800")
 os.environ.setdefault("FORCE_SOURCE_DATE", "1")
 
-from subdivcheck import run  # noqa: E402
+from subdivcheck import run, transcription  # noqa: E402
+
+_TRANSCRIPTIONS: dict[bytes, transcription.Transcription] = {}
+
+
+def _load_once(path: Path) -> transcription.Transcription:
+    """``transcription.load``, once per text in a session: the checker's front end loads every
+    transcription on each run, and most tests check an unchanged copy. The same bytes give the same
+    transcription (given the path asked for); a changed text is loaded, and its errors raised, anew."""
+    try:
+        text = path.read_bytes()
+    except OSError:
+        return transcription.load(path)  # its own message
+    if text not in _TRANSCRIPTIONS:
+        _TRANSCRIPTIONS[text] = transcription.load(path)
+    return dataclasses.replace(_TRANSCRIPTIONS[text], path=path)
+
+
+run.load = _load_once
 
 
 class Workspace:
