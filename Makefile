@@ -26,7 +26,7 @@ CHECKER := $(shell find checks/subdivcheck -name '*.py' | sort)
 TRANSCRIPTIONS := $(wildcard checks/papers/*.toml)
 PROOFS = $(shell find proofs -name '*.json' 2>/dev/null | sort)
 
-.PHONY: verify setup tex derive check report reproduce test test-fast clean FORCE
+.PHONY: verify setup tex derive check report reproduce test test-sage test-others test-fast clean FORCE
 
 verify: setup tex build/report.pdf
 
@@ -104,15 +104,20 @@ reproduce: $(STAMP)
 	diff -r proofs "$$tmp" && echo "reproduce: proofs/ re-derived byte for byte" && \
 	mkdir -p build && touch build/derive.stamp  # proofs/ are now known to be the current derivation
 
-# pytest in two processes, one per core: the tests needing Sage (their output printed when they end)
-# beside all the others; the target fails if either fails.
+# After `reproduce`, two processes, one per core: the tests needing Sage (they read only proofs/)
+# beside `verify` and then all the other tests (which use its build/).
 test: setup tex
 	@$(MAKE) --no-print-directory reproduce
-	@$(MAKE) --no-print-directory verify
-	@log=build/test-sage.log; status=0; \
-	$(PY) -m pytest -q -p no:cacheprovider -m sage checks/tests > $$log 2>&1 & sage=$$!; \
-	$(PY) -m pytest -q -m 'not sage' checks/tests || status=1; \
-	wait $$sage || status=1; echo "the tests needing Sage ($$log):"; cat $$log; exit $$status
+	@$(MAKE) --no-print-directory -j2 test-sage test-others
+
+# The tests needing Sage; their output (build/test-sage.log) is printed when they end.
+test-sage: $(STAMP)
+	@mkdir -p build; status=0; \
+	$(PY) -m pytest -q -p no:cacheprovider -m sage checks/tests > build/test-sage.log 2>&1 || status=1; \
+	printf '\nthe tests needing Sage:\n'; cat build/test-sage.log; exit $$status
+
+test-others: verify
+	@$(PY) -m pytest -q -m 'not sage' checks/tests
 
 # The checker and the report's pure functions: no Sage, no TeX, no sweep (markers in pytest.ini).
 test-fast: $(STAMP)

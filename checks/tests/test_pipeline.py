@@ -156,8 +156,9 @@ def test_make_verify_after_the_readme_single_claim_command_gives_the_full_report
     # even when told to write there, the partial file is not taken for the result
     assert subprocess.run([*command, "--out", "build/verdicts.json"], cwd=tmp_path, env=env,
                           capture_output=True, timeout=300).returncode == 0
-    run = subprocess.run(["make", "--no-print-directory", "verify"], cwd=tmp_path, capture_output=True,
-                         text=True, timeout=1800)
+    # the copy's .venv is the repository's: never remade from here (the launcher would name the copy)
+    run = subprocess.run(["make", "--no-print-directory", "-o", ".venv/.installed", "-o", ".venv/bin/subdivcheck",
+                          "verify"], cwd=tmp_path, capture_output=True, text=True, timeout=1800)
     assert run.returncode == 0, run.stdout + run.stderr
     result = json.loads((tmp_path / "build" / "verdicts.json").read_text())
     total = sum(len(load(path).claims) for path in (tmp_path / "checks" / "papers").glob("*.toml"))
