@@ -189,16 +189,16 @@ def test_published_values_never_reach_the_prover(tmp_path):
     altered = (source.replace('"-j/8"', '"-j/9"').replace("published = { degree = 3", "published = { degree = 9")
                .replace('"A2 = -A3/3"', '"A2 = -A3/4"').replace('lhs = "abs2"', 'lhs = "plain"'))
     assert altered != source
-    # the row_continuity claims (the costly part of the derivation, published "(-oo, oo)" and not
-    # altered here) are left out: the other certificates do not depend on them
+    # only the claims whose entries the alteration changes are derived (the definitions stay as they
+    # are; the others are `make reproduce`'s business)
     head, *blocks = altered.split("\n[[claims]]\n")
-    kept = [b for b in blocks if 'kind = "row_continuity"' not in b]
-    assert len(kept) < len(blocks)
+    kept = [b for b, o in zip(blocks, source.split("\n[[claims]]\n")[1:]) if b != o]
+    assert altered.split("\n[[claims]]\n")[0] == source.split("\n[[claims]]\n")[0] and len(kept) >= 4
     (tmp_path / "sun_qi2023.toml").write_text(head + "".join("\n[[claims]]\n" + b for b in kept))
     result = _derive(tmp_path / "proofs", tmp_path / "sun_qi2023.toml")
     assert result.returncode == 0, result.stderr
     comparison = filecmp.dircmp(ROOT / "proofs" / "sun_qi2023", tmp_path / "proofs" / "sun_qi2023")
-    assert len(comparison.left_only) == len(blocks) - len(kept) and not comparison.right_only
+    assert len(comparison.common_files) == len(kept) and not comparison.right_only
     for name in comparison.common_files:
         assert filecmp.cmp(ROOT / "proofs" / "sun_qi2023" / name, tmp_path / "proofs" / "sun_qi2023" / name,
                            shallow=False), name
