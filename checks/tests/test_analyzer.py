@@ -24,43 +24,56 @@ from __future__ import annotations
 
 import contextlib
 import functools
-import io
 import json
 import math
 import os
 import subprocess
 import sys
+import tempfile
 from fractions import Fraction
 from pathlib import Path
 
 import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
-ENV = {**os.environ, "PYTHONPATH": str(ROOT / "checks"), "DOT_SAGE": str(ROOT / ".sage")}
 
 
 def run(*args: str) -> subprocess.CompletedProcess:
-    """``subdivcheck ARGS``: ``check`` (the checker alone) in this process, ``analyze`` (which runs the
-    prover in a subprocess) as a command, once per session for the same arguments (the answers are
-    deterministic; a run that writes a file is never shared, its path is the test's own)."""
-    if args[0] == "check":
-        return _check_here(args)
-    return _analyze(args)
+    """``subdivcheck ARGS`` in this process (``analyze`` runs the prover in a subprocess of its own,
+    whose output is captured with this process's); an ``analyze`` once per session for the same
+    arguments (its answers are deterministic; a run that writes a file names a path of its test's
+    own), a ``check`` each time (it reads a file a test may change)."""
+    return _analyze(args) if args[0] == "analyze" else _run(args)
 
 
-def _check_here(args: tuple[str, ...]) -> subprocess.CompletedProcess:
+def _run(args: tuple[str, ...]) -> subprocess.CompletedProcess:
     from subdivcheck import cli
 
-    out, err = io.StringIO(), io.StringIO()
-    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
-        status = cli.main(list(args))
-    return subprocess.CompletedProcess(["subdivcheck", *args], status, out.getvalue(), err.getvalue())
+    with tempfile.TemporaryFile("w+") as out, tempfile.TemporaryFile("w+") as err:
+        sys.stdout.flush()
+        sys.stderr.flush()
+        saved = os.dup(1), os.dup(2)
+        os.dup2(out.fileno(), 1)
+        os.dup2(err.fileno(), 2)
+        try:
+            with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+                try:
+                    status = cli.main(list(args))
+                except SystemExit as exit_:  # argparse's usage errors
+                    status = exit_.code if isinstance(exit_.code, int) else 2
+        finally:
+            out.flush()
+            err.flush()
+            os.dup2(saved[0], 1)
+            os.dup2(saved[1], 2)
+            os.close(saved[0])
+            os.close(saved[1])
+        out.seek(0)
+        err.seek(0)
+        return subprocess.CompletedProcess(["subdivcheck", *args], status, out.read(), err.read())
 
 
-@functools.cache
-def _analyze(args: tuple[str, ...]) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "subdivcheck.cli", *args], env=ENV, capture_output=True,
-                          text=True, timeout=600)
+_analyze = functools.cache(_run)
 
 
 def analyze(arity: int, mask: str, *extra: str) -> dict:
