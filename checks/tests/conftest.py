@@ -164,15 +164,17 @@ _background: list[tuple[subprocess.Popen, Path]] = []  # the sweep started for t
 
 def pytest_collection_finish(session: pytest.Session) -> None:
     """When the session runs the mutation sweep's tests (marked ``slow``), start the sweep
-    (bench/mutation_sweep.py, one worker) at once in a process of its own: most tests use one core,
-    so it runs beside them on the other; its tests wait for it (``sweep_result``)."""
+    (bench/mutation_sweep.py) at once in a process of its own: most tests use one core, so it runs
+    beside them on the other (one worker; one per core if the session has no other tests); its
+    tests wait for it (``sweep_result``)."""
+    sweep_file = [item.path.name == "test_mutation_sweep.py" for item in session.items]
     if session.config.option.collectonly or not any(
-            item.path.name == "test_mutation_sweep.py" and item.get_closest_marker("slow")
-            for item in session.items):
+            in_file and item.get_closest_marker("slow") for in_file, item in zip(sweep_file, session.items)):
         return
+    jobs = 1 if not all(sweep_file) else os.cpu_count() or 1
     folder = Path(tempfile.mkdtemp(prefix="subdivcheck-sweep-"))
     with (folder / "stderr").open("w") as log:
-        process = subprocess.Popen([*SWEEP, "--jobs", "1", "--json", str(folder / "sweep.json")],
+        process = subprocess.Popen([*SWEEP, "--jobs", str(jobs), "--json", str(folder / "sweep.json")],
                                    stdout=subprocess.DEVNULL, stderr=log)
     _background.append((process, folder))
 
