@@ -179,13 +179,8 @@ def pytest_collection_finish(session: pytest.Session) -> None:
     _background.append((process, folder))
 
 
-def sweep_result(folder: Path, timeout: float) -> tuple[int, str, Path]:
-    """The sweep's exit status, stderr and JSON file: the background sweep's, or (when the session
-    did not start one) a sweep run now in ``folder`` with one worker per core."""
-    if not _background:
-        run = subprocess.run([*SWEEP, "--json", str(folder / "sweep.json")], capture_output=True,
-                             text=True, timeout=timeout)
-        return run.returncode, run.stderr, folder / "sweep.json"
+def sweep_result(timeout: float) -> tuple[int, str, Path]:
+    """The background sweep's exit status, stderr and JSON file, once it has ended."""
     process, folder = _background[0]
     return process.wait(timeout=timeout), (folder / "stderr").read_text(), folder / "sweep.json"
 

@@ -17,9 +17,9 @@ from conftest import ROOT, sweep_result
 
 
 @pytest.fixture(scope="module")
-def sweep(tmp_path_factory: pytest.TempPathFactory) -> list[dict]:
+def sweep() -> list[dict]:
     """The sweep's rows (conftest starts it in the background when the session begins)."""
-    status, stderr, out = sweep_result(tmp_path_factory.mktemp("sweep"), timeout=3600)
+    status, stderr, out = sweep_result(timeout=3600)
     assert status == 0, stderr[-3000:]
     return json.loads(out.read_text())
 
