@@ -131,7 +131,10 @@ def test_progress_can_be_silent() -> None:
 
 
 def _copy_of_the_repository(target: Path) -> None:
-    """The tracked files (modification times kept, so nothing looks newer than it is) and the venv."""
+    """The tracked files (modification times kept, so nothing looks newer than it is) and the venv.
+    The figures of the repository's own report (`make test` builds it first) are copied too: the
+    report reuses a figures PDF only when its sources hash the same (report.build_figures), so they
+    save a pdflatex run and change nothing else; without them the figures are built here."""
     files = subprocess.run(["git", "ls-files"], cwd=ROOT, capture_output=True, text=True, check=True).stdout
     for name in files.splitlines():
         (target / name).parent.mkdir(parents=True, exist_ok=True)
@@ -139,6 +142,8 @@ def _copy_of_the_repository(target: Path) -> None:
     (target / ".venv").symlink_to((ROOT / ".venv").resolve())
     (target / "build").mkdir()
     (target / "build" / "derive.stamp").touch()  # proofs/ are the committed derivation (make reproduce)
+    if (ROOT / "build" / "figures" / "figures.sha256").is_file():
+        shutil.copytree(ROOT / "build" / "figures", target / "build" / "figures")
 
 
 @pytest.mark.tex
@@ -151,8 +156,9 @@ def test_make_verify_after_the_readme_single_claim_command_gives_the_full_report
     # even when told to write there, the partial file is not taken for the result
     assert subprocess.run([*command, "--out", "build/verdicts.json"], cwd=tmp_path, env=env,
                           capture_output=True, timeout=300).returncode == 0
-    run = subprocess.run(["make", "--no-print-directory", "verify"], cwd=tmp_path, capture_output=True,
-                         text=True, timeout=1800)
+    # the copy's .venv is the repository's: never remade from here (the launcher would name the copy)
+    run = subprocess.run(["make", "--no-print-directory", "-o", ".venv/.installed", "-o", ".venv/bin/subdivcheck",
+                          "verify"], cwd=tmp_path, capture_output=True, text=True, timeout=1800)
     assert run.returncode == 0, run.stdout + run.stderr
     result = json.loads((tmp_path / "build" / "verdicts.json").read_text())
     total = sum(len(load(path).claims) for path in (tmp_path / "checks" / "papers").glob("*.toml"))
