@@ -1,12 +1,16 @@
-"""Shared fixtures: a private copy of the transcriptions and certificates for each test, and a
-runner for the checker's command line."""
+"""Shared fixtures: a private copy of the transcriptions and certificates for each test, a
+runner for the checker's command line (each transcription text loaded once per session), and the
+mutation sweep started in the background."""
 from __future__ import annotations
 
+import dataclasses
 import importlib.util
 import json
 import os
 import shutil
+import subprocess
 import sys
+import tempfile
 from pathlib import Path
 from typing import Callable
 
@@ -18,7 +22,25 @@ sys.path.insert(0, str(ROOT / "checks"))
 os.environ.setdefault("SOURCE_DATE_EPOCH", "946684800")
 os.environ.setdefault("FORCE_SOURCE_DATE", "1")
 
-from subdivcheck import run  # noqa: E402
+from subdivcheck import run, transcription  # noqa: E402
+
+_TRANSCRIPTIONS: dict[bytes, transcription.Transcription] = {}
+
+
+def _load_once(path: Path) -> transcription.Transcription:
+    """``transcription.load``, once per text in a session: the checker's front end loads every
+    transcription on each run, and most tests check an unchanged copy. The same bytes give the same
+    transcription (given the path asked for); a changed text is loaded, and its errors raised, anew."""
+    try:
+        text = path.read_bytes()
+    except OSError:
+        return transcription.load(path)  # its own message
+    if text not in _TRANSCRIPTIONS:
+        _TRANSCRIPTIONS[text] = transcription.load(path)
+    return dataclasses.replace(_TRANSCRIPTIONS[text], path=path)
+
+
+run.load = _load_once
 
 
 class Workspace:
@@ -134,3 +156,39 @@ def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
         for tool, present in HAVE.items():
             if item.get_closest_marker(tool) and not present:
                 item.add_marker(pytest.mark.skip(reason=f"{tool} is not installed"))
+
+
+SWEEP = [sys.executable, str(ROOT / "bench" / "mutation_sweep.py")]
+_background: list[tuple[subprocess.Popen, Path]] = []  # the sweep started for this session, its folder
+
+
+def pytest_collection_finish(session: pytest.Session) -> None:
+    """When the session runs the mutation sweep's tests (marked ``slow``), start the sweep
+    (bench/mutation_sweep.py) at once in a process of its own: most tests use one core, so it runs
+    beside them on the other (one worker; one per core if the session has no other tests); its
+    tests wait for it (``sweep_result``)."""
+    sweep_file = [item.path.name == "test_mutation_sweep.py" for item in session.items]
+    if session.config.option.collectonly or not any(
+            in_file and item.get_closest_marker("slow") for in_file, item in zip(sweep_file, session.items)):
+        return
+    jobs = 1 if not all(sweep_file) else os.cpu_count() or 1
+    folder = Path(tempfile.mkdtemp(prefix="subdivcheck-sweep-"))
+    with (folder / "stderr").open("w") as log:
+        process = subprocess.Popen([*SWEEP, "--jobs", str(jobs), "--json", str(folder / "sweep.json")],
+                                   stdout=subprocess.DEVNULL, stderr=log)
+    _background.append((process, folder))
+
+
+def sweep_result(timeout: float) -> tuple[int, str, Path]:
+    """The background sweep's exit status, stderr and JSON file, once it has ended."""
+    process, folder = _background[0]
+    return process.wait(timeout=timeout), (folder / "stderr").read_text(), folder / "sweep.json"
+
+
+def pytest_sessionfinish(session: pytest.Session) -> None:
+    """Stop the background sweep if it still runs (the session ended early); remove its folder."""
+    for process, folder in _background:
+        if process.poll() is None:
+            process.kill()
+            process.wait()
+        shutil.rmtree(folder, ignore_errors=True)
