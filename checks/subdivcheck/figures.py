@@ -283,7 +283,7 @@ def eigen_figure(paper: str, scheme: str, levels: list[C.Level], cert: dict[str,
                      for lv in sorted(levels, key=lambda lv: lv.level))
     caption = (
         rf"Moduli of the eigenvalues of the local subdivision matri{'ces' if plural else 'x'} "
-        rf"of {T.code(scheme)} against ${C.param_tex(name)}$, largest first, from the exact "
+        rf"of {T.text(T.scheme_words(scheme))} against ${C.param_tex(name)}$, largest first, from the exact "
         rf"characteristic polynomial{'s' if plural else ''} in "
         rf"{cert_names([lv.certificate for lv in levels])} ({count} parameter values"
         + (", the lower panel zoomed" if zoom else "") + "). "
@@ -416,7 +416,7 @@ def jsr_figure(paper: str, scheme: str, items: list[Bounds], name: str,
                      for b in sorted(items, key=lambda b: (b.level, b.claim)))
     caption = (
         rf"Certified bounds of the joint spectral radius of the transition matrices of the "
-        rf"level-$k$ difference scheme $q_k = a^k m/\sigma_a^{{k+1}}$ of {T.code(scheme)} "
+        rf"level-$k$ difference scheme $q_k = a^k m/\sigma_a^{{k+1}}$ of {T.text(T.scheme_words(scheme))} "
         rf"against ${C.param_tex(name)}$, one panel per level, each on its own range: the "
         rf"scheme is $C^k$ exactly where the JSR is below~$1$. Steps: upper bounds, each "
         rf"certified on a closed parameter interval by a polytope norm in which every "
@@ -786,7 +786,7 @@ def overview_figure(paper: str, scheme: str, rows: dict[int, list[Lane]], name: 
     caption = (rf"Overview of {T.text(words)}: for each level $k$ (one band), the range each "
                rf"continuity statement prints (labelled with its place), the exact set where "
                rf"Huang's criterion holds, where $C^k$ is certified (JSR below 1) and where "
-               rf"it is certified not to hold ($\rho(T_w) > 1$), on one axis of "
+               rf"it is certified not to hold ($\rho(T_w) \ge 1$), on one axis of "
                rf"${C.param_tex(name)}$.{enlarged} Certificates: {cert_names(certificates)}.")
     placed = sorted(ln.claim for lanes in rows.values() for ln in lanes if ln.claim)
     return Figure(f"fig:overview:{paper}:{scheme}", placed, picture, caption,

@@ -312,3 +312,18 @@ def test_the_residues_of_refinement_rules_are_set_as_their_left_hand_sides() -> 
     claim = {"kind": "rules", "published_value": [0, 1, 1], "derived": [0, 1, 2]}
     assert V.shown(claim, "published", None) == r"$\text{left-hand sides }P_{3i},\allowbreak \ P_{3i+1},\allowbreak \ P_{3i+1}$"
     assert "P_{3i+2}" in V.shown(claim, "derived", None)
+
+
+def test_a_provers_reason_sets_its_norms_and_signs_in_math() -> None:
+    """The reason an end is left undecided is the prover's ASCII ("max_e ||T_e(b)||_1 = 3/2",
+    "<= 1", "+-1", "R^n"); the exact-sets table sets each in math, never as code, and counts
+    in the singular where there is one."""
+    from subdivcheck import report_exact as E
+
+    tex = E.reason_tex("the vertices do not span R^n; fixed norms: max_e ||T_e(b)||_1 = 3/2, and no "
+                       "quadratic norm has every ||T_e(b)||_Q <= 1 (the eigenvalues +-1)")
+    assert r"$\mathbf{R}^{n}$" in tex and r"$\max_{e} \|T_e(b)\|_{1} = \frac{3}{2}$" in tex
+    assert r"$\|T_e(b)\|_{Q} \le 1$" in tex and r"$\pm 1$" in tex
+    assert not re.search(r"max\\_|\\textbar|\+-|  ", tex), tex
+    assert E.count([1], "vertex") == "1 vertex" and E.count([1, 2], "vertex") == "2 vertices"
+    assert E.count([1, 2], "cell") == "2 cells"
