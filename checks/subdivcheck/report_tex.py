@@ -58,8 +58,8 @@ MATH_WORDS = {"Dbarbar_k": r"\overline{\bar D}_k", "Dbar_k": r"\bar D_k", "Mbar"
 SUM = re.compile(r"\b(sum|prod)_(?:\{([a-z0-9=+\-<\u2264]{1,12})\}|\(([a-z0-9=+\-<\u2264]{1,12})\)|([a-z]))"
                  r"(?:\^(?:\{([a-z0-9+\-]{1,8})\}|([a-z0-9]+)))?")
 MATH_WORD = re.compile(r"\b(%s)\b" % "|".join(MATH_WORDS))
-# Functions of the checker's prose set as formulas: ceil(w/(a-1)), sqrt(21), log_2.
-CALL = re.compile(r"\b(ceil|floor|sqrt)\(|\blog_(\d+)\b|\b([A-Za-z])\^\((?=[^()]*\()|\bsqrt (\d+)\b"
+# Functions of the checker's prose set as formulas: ceil(w/(a-1)), sqrt(21), log_2, binom(m+1, k).
+CALL = re.compile(r"\b(ceil|floor|sqrt|binom)\(|\blog_(\d+)\b|\b([A-Za-z])\^\((?=[^()]*\()|\bsqrt (\d+)\b"
                   r"|\b(cos|sin|exp)(?:\^(\d+))?(?=\()|\bsum(?= [A-Za-z]_)")
 TEXT_SPECIAL = re.compile(SCRIPT_GROUP.pattern + r"|\\([A-Za-z]+)(?![A-Za-z])")
 
@@ -106,6 +106,9 @@ def _first_formula(s: str) -> tuple[int, int, str] | None:
     inner, name = _formula(s[m.end():close]), m.group(1)
     if m.group(3):  # a superscript with brackets inside: a^(-k(N-k-1))
         return m.start(), close + 1, rf"{m.group(3)}^{{{inner}}}"
+    if name == "binom" and inner.count(",") == 1:
+        top, bottom = (part.strip() for part in inner.split(","))
+        return m.start(), close + 1, rf"\binom{{{top}}}{{{bottom}}}"
     math_ = rf"\sqrt{{{inner}}}" if name == "sqrt" else rf"\l{name} {inner}\r{name}"
     return m.start(), close + 1, math_
 
@@ -190,6 +193,8 @@ def text(s: str) -> str:
     math; the checker's algebraic numbers as "the real root approx x of p"."""
     s = re.sub(r"(?<=\b[A-Za-z])'{1,3}(?=\()", lambda m: "\u2032" * len(m[0]), s)  # a''(1): primes
     s = s.replace(" -> ", " \u2192 ")
+    s = re.sub(r"([)\]]) x ([(\[])|(?<=\d) x (?=\()", lambda m: f"{m[1] or ''} \u00d7 {m[2] or ''}",
+               s)  # a box [a, b] x [c, d], a product 2 x (...)
     root = _root_prose(s) or _prose_formula(s)
     if root:
         start, end, tex_ = root

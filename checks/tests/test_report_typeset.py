@@ -327,3 +327,13 @@ def test_a_provers_reason_sets_its_norms_and_signs_in_math() -> None:
     assert not re.search(r"max\\_|\\textbar|\+-|  ", tex), tex
     assert E.count([1], "vertex") == "1 vertex" and E.count([1, 2], "vertex") == "2 vertices"
     assert E.count([1, 2], "cell") == "2 cells"
+
+
+def test_a_box_a_product_and_a_binomial_of_the_prose_are_set_as_math() -> None:
+    """The checker's ASCII "[a, b] x [c, d]", "2 x (...)" and "binom(m+1, k)" reach the page as
+    a product sign and a binomial coefficient, not as the letter x or a function name."""
+    assert r"10.875] \(\times\) [" in T.text("within the box [-9.25, 10.875] x [-3.75, 3.25]")
+    assert r"\(\times\) (the" in T.text("S = 2 x (the type-II mask)")
+    tex = T.text("equals sum_(k=0)^1 binom(m+1, k) S^k exactly")
+    assert r"\binom{m+1}{k}" in tex and "binom(" not in tex
+    assert r"\(x\)" in T.text("the variable x in [0, 1]")  # a lone x is still a variable
