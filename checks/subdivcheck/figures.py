@@ -1021,7 +1021,7 @@ def region_figures(claim: dict[str, Any], cert: dict[str, Any] | None) -> list[F
               r"a complex pair crossing the unit circle has no such curve)"
               if figures_region.boundary_words(cert["region"]) else "")
     caption = (rf"The plane of ${C.param_tex(p)}, {C.param_tex(q)}$ of \claimplace{{{claim['id']}}} "
-               rf"(the ticks are the ends of the certified box): cells certified "
+               rf"(the ticks are the ends of the studied box, and 0): cells certified "
                rf"$C^0$ to $C^3$ (light to dark blue), where $C^0$ fails (red), undecided "
                rf"(white){curves}; dashed: the axis slices.{tail} "
                rf"Drawn from {cert_names([claim.get('certificate')])}.")

@@ -165,7 +165,7 @@ def region_figure(entry: dict, certificate: dict) -> str:
                      rf"node[right, black, font=\footnotesize, yshift=-3.5pt] {{{text}}};")
     for n, word in enumerate(curves):  # the curves' keys, two per legend row below the colours
         left, down = (n % 2) * WIDTH / 2, -1.62 - 0.42 * (n // 2 + (best is not None))
-        lines.append(rf"\draw[{CURVES[n % len(CURVES)]}, line width=0.8pt] ({left:.2f},{down + 0.12:.2f}) -- ++(0.3,0) "
+        lines.append(rf"\draw[{CURVES[n % len(CURVES)]}, line width=0.8pt] ({left:.2f},{down:.2f}) -- ++(0.3,0) "
                      rf"node[right, black, font=\footnotesize] {{{curve_label(word)}}};")
     if best is not None:  # the circle's key, a second legend row
         lines.append(r"\draw[thick] (0.15,-1.62) circle (2pt) node[right=3pt, font=\footnotesize] "
