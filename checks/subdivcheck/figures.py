@@ -903,7 +903,7 @@ def rows_figure(paper: str, items: list[tuple[dict[str, Any], dict[str, Any]]]) 
     caption = ("The rows of Sun and Qi's tables with one free parameter, which the paper calls "
                "arbitrary: for each level $k$ (one band), where the row's scheme is certified "
                "$C^k$ (JSR below 1, the upper lane of a band) and where it is certified not to "
-               "be ($\\rho(T_w) > 1$, the lower lane); the paper prints the whole line as the "
+               "be ($\\rho(T_w) \\ge 1$, the lower lane); the paper prints the whole line as the "
                "parameter's range. Certificates: "
                + cert_names([c.get("certificate") for c, _ in items]) + ".")
     return Figure(f"fig:rows:{paper}:all", sorted(set(claims))[:1], "\n".join(parts), caption,
