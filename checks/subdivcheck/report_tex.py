@@ -132,10 +132,23 @@ def _root_prose(s: str) -> tuple[int, int, str] | None:
             lo, hi = Fraction(m[6]), Fraction(m[7])
             return m.start(), m.end(), "(" + algebraic(coeffs, lo, hi, var=name_tex(
                 next(iter(symbols(node)), "x")) or "x") + ")"
+        if len(coeffs) == 3 and _quadratic_side_is_clear(coeffs, decimal):  # one square root
+            return m.start(), m.end(), algebraic(coeffs, Fraction(decimal), Fraction(decimal))
         var = next(iter(symbols(node)), "x")
         return m.start(), m.end(), (rf"\text{{the real root }}\approx {decimal}"
                                     rf"\text{{ of }}\allowbreak {poly_tex(coeffs, name_tex(var) or var)}")
     return None
+
+
+def _quadratic_side_is_clear(coeffs: list[Fraction], decimal: str) -> bool:
+    """Whether the decimal of a root of ``c0 + c1 x + c2 x^2`` tells which root it is: the two
+    roots are ``-b/2 +- sqrt(D)/2`` (``b = c1/c2``, ``D = b^2 - 4 c0/c2 > 0``) and the decimal,
+    within a unit of its last place of the root, lies on that root's side of ``-b/2`` when
+    ``D/4`` exceeds the square of a hundred such units."""
+    b, c = coeffs[1] / coeffs[2], coeffs[0] / coeffs[2]
+    disc = b * b - 4 * c
+    places = len(decimal.split(".")[1]) if "." in decimal else 0
+    return disc > 0 and disc / 4 > Fraction(100, 10 ** places) ** 2
 
 
 # A formula of the prose: numbers, one-letter names (with digits: A0, alpha2), Greek names,
@@ -203,7 +216,7 @@ def text(s: str) -> str:
     for ascii_form, spelled in SPELLING.items():
         s = s.replace(ascii_form, spelled)
     s = re.sub(r"(?<![A-Za-z])oo(?![A-Za-z])", "\u221e", s)  # sympy's infinity
-    s = re.sub(r"(?:(?<=^)|(?<=[\s(\[,=]))-(?=[\d\u221e])", "\u2212", s)  # a negative number, -9 and -oo: a minus sign
+    s = re.sub(r"(?:(?<=^)|(?<=[\s(\[,=]))-(?=[\d\u221e]|log_)", "\u2212", s)  # -9, -oo, -log_3: a minus sign
     s = s.replace("<=", "\u2264").replace(">=", "\u2265").replace(" -> ", " \u2192 ")
     s = re.sub(r"(?<=[\w)])\*(?=[A-Za-z(])", " ", s)  # 32*theta^3, j*z: implicit product
     s = re.sub(r"\b(\d+) ([a-z]+)\(s\)", lambda m: m[1] + " " + m[2] + ("" if m[1] == "1" else "s"),

@@ -240,7 +240,7 @@ def test_the_checkers_prose_sets_its_formulas_in_math() -> None:
     assert T.text("(z^(a-1))^(k+1)") == r"\((z^{a - 1})^{k + 1}\)"
     assert T.text("x (and (z - 1))") == r"\(x\) (and \((z - 1)\))"
     assert T.text("prod_(i<=k) x") == r"\(\prod_{i\le k}\) \(x\)"
-    assert T.text("Hoelder exponent -log_2 JSR") == r"Hölder exponent -\(\log_{2}\) JSR"
+    assert T.text("Hoelder exponent -log_2 JSR") == r"Hölder exponent \(-\)\(\log_{2}\) JSR"  # a minus
     assert T.text("see sec2.2.dyn_c1") == r"see sec2.2.dyn\_c1"  # identifiers stay text
 
 
@@ -337,3 +337,12 @@ def test_a_box_a_product_and_a_binomial_of_the_prose_are_set_as_math() -> None:
     tex = T.text("equals sum_(k=0)^1 binom(m+1, k) S^k exactly")
     assert r"\binom{m+1}{k}" in tex and "binom(" not in tex
     assert r"\(x\)" in T.text("the variable x in [0, 1]")  # a lone x is still a variable
+
+
+def test_a_quadratic_root_in_prose_is_its_closed_form() -> None:
+    """A root of a quadratic in the checker's prose is written with its square root, as the
+    tables write it (Theorem 7.1's lower end), the root a decimal names, never its twin."""
+    tex = T.text("C^0 certified on (-0.03778979 (root of 531441*mu**2 + 146043*mu + 4760), 13/243)")
+    assert r"\frac{-601 + \sqrt{189841}}{4374}" in tex and "the real root" not in tex
+    assert r"\frac{-601 - \sqrt{189841}}{4374}" in T.text("at -0.23701588 (root of 531441*mu**2 + 146043*mu + 4760)")
+    assert "the real root" in T.text("at 0.19272925 (root of 32*theta**3 + 4*theta - 1)")  # a cubic: words
