@@ -450,8 +450,8 @@ def refutations_in(facts: dict, name: str, lo: Number | None, hi: Number | None)
         outside = outside_count(at)
         count = f"{outside} eigenvalue(s)" if outside is not None else "an eigenvalue"
         found.append(f"at {name} = {w} the product T_{''.join(map(str, word))} has {count} of modulus > 1, so "
-                     f"JSR > 1; rho(T_w) >= 1 on the whole cell {_cell_text(cell_lo, cell_hi, name)}, whose ends are "
-                     f"where rho(T_w) reaches 1")
+                     f"JSR > 1; rho(T_w) >= 1 on the whole cell {_cell_text(cell_lo, cell_hi, name)}, whose "
+                     f"{'finite end is' if cell_lo is None or cell_hi is None else 'ends are'} where rho(T_w) reaches 1")
     return found
 
 
