@@ -119,6 +119,13 @@ def threshold_tex(a: int, j: int) -> str:
     return "1" if j == 0 else rf"\frac{{1}}{{{a ** j}}}" if a ** j < 1000 else rf"{a}^{{-{j}}}"
 
 
+def scheme_name(scheme: str) -> str:
+    """A scheme in a caption: in words where it has them ("the four-point scheme"), else its
+    identifier in typewriter type."""
+    words = T.scheme_words(scheme)
+    return T.text(words) if words != scheme else T.code(scheme)
+
+
 def cert_names(paths: list[str | None], most: int = 3) -> str:
     """The certificates a figure is drawn from: up to ``most`` by name, else their number and
     folder (each file is named by its claim's place)."""
@@ -283,7 +290,7 @@ def eigen_figure(paper: str, scheme: str, levels: list[C.Level], cert: dict[str,
                      for lv in sorted(levels, key=lambda lv: lv.level))
     caption = (
         rf"Moduli of the eigenvalues of the local subdivision matri{'ces' if plural else 'x'} "
-        rf"of {T.text(T.scheme_words(scheme))} against ${C.param_tex(name)}$, largest first, from the exact "
+        rf"of {scheme_name(scheme)} against ${C.param_tex(name)}$, largest first, from the exact "
         rf"characteristic polynomial{'s' if plural else ''} in "
         rf"{cert_names([lv.certificate for lv in levels])} ({count} parameter values"
         + (", the lower panel zoomed" if zoom else "") + "). "
@@ -292,7 +299,7 @@ def eigen_figure(paper: str, scheme: str, levels: list[C.Level], cert: dict[str,
         rf"$1, \dots, 1/a^j$ and all others lie below the line), its endpoints dotted; thin bar "
         rf"above it: the range the paper states. Exact sets: {sets}.")
     return Figure(f"fig:eig:{paper}:{scheme}", [lv.claim for lv in levels], picture, caption,
-                  f"Eigenvalue moduli of the local matrices of {T.code(scheme)}", tables)
+                  f"Eigenvalue moduli of the local matrices of {scheme_name(scheme)}", tables)
 
 
 # ------------------------------------------------------------------ JSR bounds
@@ -416,7 +423,7 @@ def jsr_figure(paper: str, scheme: str, items: list[Bounds], name: str,
                      for b in sorted(items, key=lambda b: (b.level, b.claim)))
     caption = (
         rf"Certified bounds of the joint spectral radius of the transition matrices of the "
-        rf"level-$k$ difference scheme $q_k = a^k m/\sigma_a^{{k+1}}$ of {T.text(T.scheme_words(scheme))} "
+        rf"level-$k$ difference scheme $q_k = a^k m/\sigma_a^{{k+1}}$ of {scheme_name(scheme)} "
         rf"against ${C.param_tex(name)}$, one panel per level, each on its own range: the "
         rf"scheme is $C^k$ exactly where the JSR is below~$1$. Steps: upper bounds, each "
         rf"certified on a closed parameter interval by a polytope norm in which every "
@@ -427,7 +434,7 @@ def jsr_figure(paper: str, scheme: str, items: list[Bounds], name: str,
         rf"states (black, labelled with its place); dash-dotted: a special parameter value. Certificates: {cert_names([b.certificate for b in items])} "
         rf"({what}).")
     return Figure(f"fig:jsr:{paper}:{scheme}", [b.claim for b in items], picture, caption,
-                  f"JSR bounds of {T.code(scheme)}", tables)
+                  f"JSR bounds of {scheme_name(scheme)}", tables)
 
 
 # ------------------------------------------------------------------ basic limit functions
@@ -538,7 +545,7 @@ def limit_rows(scheme: str, ids: list[str], certs: dict[str, dict[str, Any]],
     low, coeffs = C.laurent(cert["mask"]) if rows else (0, [])
     for v, row in rows.items():
         mask = [r[0] if v is None else C.evaluate(r, v) for r in coeffs]
-        label = T.code(scheme) + ("" if v is None else rf" at ${C.param_tex(name)} = {T.frac(v)}$")
+        label = scheme_name(scheme) + ("" if v is None else rf" at ${C.param_tex(name)} = {T.frac(v)}$")
         out.append({"arity": a, "low": low, "coeffs": mask, "order": min(row["order"], 3),
                     "label": label, "why": row["why"], "claims": sorted(set(row["claims"])),
                     "certificates": [claims[next((c for c in row["claims"] if "mask" in certs[c]),
@@ -606,7 +613,7 @@ def failure_figure(paper: str, claim: dict[str, Any], cert: dict[str, Any],
         r"group style={group size=2 by 1, horizontal sep=1.4cm}]", *panels,
         r"\end{groupplot}", r"\end{tikzpicture}"])
     caption = (rf"The derivative of order {k} of the basic limit function of "
-               rf"{T.code(str(cert.get('scheme')))}, the statement being \claimplace{{{claim['id']}}}: "
+               rf"{scheme_name(str(cert.get('scheme')))}, the statement being \claimplace{{{claim['id']}}}: "
                rf"left, at ${C.param_tex(name)} = {decimal_tex(good)}$, where $C^{{{k}}}$ is "
                rf"certified; right, at ${C.param_tex(name)} = {decimal_tex(bad)}$, inside the printed "
                rf"range but where $C^{{{k}}}$ is certified to fail: the divided differences "

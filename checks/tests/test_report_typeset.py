@@ -346,3 +346,10 @@ def test_a_quadratic_root_in_prose_is_its_closed_form() -> None:
     assert r"\frac{-601 + \sqrt{189841}}{4374}" in tex and "the real root" not in tex
     assert r"\frac{-601 - \sqrt{189841}}{4374}" in T.text("at -0.23701588 (root of 531441*mu**2 + 146043*mu + 4760)")
     assert "the real root" in T.text("at 0.19272925 (root of 32*theta**3 + 4*theta - 1)")  # a cubic: words
+
+
+def test_captions_name_a_scheme_in_words_where_it_has_them() -> None:
+    """Figure captions say "the four-point ternary scheme", not the identifier four_point_ternary;
+    a scheme without such words keeps its identifier in typewriter type (never read as a script)."""
+    assert F.scheme_name("four_point_ternary") == "the four-point ternary scheme"
+    assert F.scheme_name("pseudo_spline_2_1").startswith(r"\texttt{pseudo\_")
