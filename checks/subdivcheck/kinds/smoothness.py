@@ -505,7 +505,7 @@ def compare(claim: Claim, scheme: SchemeEntry, certificate: dict) -> Outcome:
                 f"Derived: {derived}.")
         if verdict == "open":
             note += (" The published set is not inside the certified set: the slivers between the certified "
-                     "and the refuted sets are undecided (see the certificate's open_ends for why).")
+                     "and the refuted sets are undecided (the certificate gives the reason for each undecided end).")
     holder = "; ".join(text for _, text in facts["holder"])
     if holder:
         note += f" Hoelder exponent -log_{scheme.arity} JSR(m/sigma^n) at {name} = {holder}."

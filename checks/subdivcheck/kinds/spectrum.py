@@ -93,7 +93,7 @@ def _compare_lists(claim: Claim, scheme: SchemeEntry, spectra: list, where: str)
     derived = [eig for _, eig in spectra]
     notes = "; ".join(difference(p, d) for p, d in zip(published, derived))
     return decide(claim, equal, published, derived,
-                  f"{where}prod (x - lambda) over the printed list equals det(x I - Mbar) exactly.",
+                  f"{where}the product of (x - lambda) over the printed list equals the characteristic polynomial of Mbar exactly.",
                   f"{where}the printed eigenvalues are not the spectrum: {notes}")
 
 
