@@ -72,7 +72,8 @@ def _row_reproduction(f: dict) -> str:
                                                       else "(no free parameter)") + ": the order of S - 2 at z = 1 is "
             f"{f['order_at_1'] + 1}" + (f", the generation degree {f['generation']}, direct refinement "
                                          f"of x^e gives {f['refinement']}" if not f["family"] else "")
-            + extra + ". Convergence is not decided here.")
+            + extra + (". Convergence, which the reproduction presupposes, is decided by the row's continuity claim."
+                       if f["free"] else ". Convergence is not decided here."))
 
 
 @writes("table_row.family_symbol")

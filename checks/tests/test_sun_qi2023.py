@@ -286,3 +286,13 @@ def test_the_printed_denominator_and_its_fix_come_from_the_transcription(sq):
         true = sympy.Integer(printed) * sympy.expand(at_one) / 2
         assert v[cid]["printed_constant"][1] == printed
         assert correction(v[cid], None).startswith(rf"denominator ${printed} \to {true}$")
+
+
+def test_a_family_rows_reproduction_note_names_its_free_parameter(sq):
+    """Table 1, row 2 (general j) leaves alpha_2 free ("alpha_2 为任意值"); its reproduction note
+    names it and points to the row's continuity claim, where a row without one says so."""
+    assert sq.check(P + "table1.row2.reproduction", P + "table1.row1.reproduction") == 0
+    v = sq.verdicts()
+    note = v[P + "table1.row2.reproduction"]["note"]
+    assert "free parameters (alpha2)" in note and "decided by the row's continuity claim" in note
+    assert "(no free parameter)" in v[P + "table1.row1.reproduction"]["note"]

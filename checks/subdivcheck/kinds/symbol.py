@@ -137,7 +137,7 @@ def _analyse_row(scheme: SchemeEntry, certificate: dict) -> dict:
         g = certificate["generation"]
         require(g["per_index"] == 1 and g["offset"] == m - 1, "generation degree differs")
         require(same(sparse(g["next"][0]), nxt), "generation defect differs")
-        result.update(generation_offset=m - 1, degree=r)
+        result.update(generation_offset=m - 1, degree=r, free=[sympy.Symbol(v) for v in certificate["free"]])
         return result
     s = sympy.expand(base_expr(scheme) * bs)
     require(same(sparse(certificate["symbol"]), s), "the symbol S with the solved parameters differs")
