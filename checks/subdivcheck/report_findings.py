@@ -166,15 +166,13 @@ def findings(data: dict[str, Any], certs: dict[str, dict]) -> list[tuple[str, li
         claims = [c for c in data["claims"] if c["paper"] == paper["id"]]
         printed = [c for c in claims if c.get("origin", "printed") == "printed"]
         lines = claim_lines(printed, certs)
-        n = {v: sum(c["verdict"] == v for c in printed) for v in ("erratum", "supported")}
-        shown_errata = sum(c["verdict"] == "erratum" and any(
-            "{" + anchor(c["id"]) + "}" in ln for ln in lines) for c in printed)
-        further = n["erratum"] - shown_errata
-        lines.append(rf"{further} further printed value{'s are' if further != 1 else ' is'} "
+        further = {v: sum(c["verdict"] == v and not any("{" + anchor(c["id"]) + "}" in ln for ln in lines)
+                          for c in printed) for v in ("erratum", "supported")}  # not on a line above
+        lines.append(rf"{further['erratum']} further printed value{'s are' if further['erratum'] != 1 else ' is'} "
                      r"corrected (\verdict{erratum}, Table~\ref{tab:corrections})"
-                     + (rf"; {n['supported']} general statement"
-                        rf"{'s are' if n['supported'] != 1 else ' is'} \verdict{{supported}}"
-                        if n["supported"] else "") + ".")
+                     + (rf"; {further['supported']} further general statement"
+                        rf"{'s are' if further['supported'] != 1 else ' is'} \verdict{{supported}}"
+                        if further["supported"] else "") + ".")
         others = [c for c in claims if c.get("origin", "printed") != "printed"]
         counted = origin_counts(data, paper["id"])
         if counted:

@@ -181,3 +181,12 @@ def test_a_key_finding_on_a_printed_constant_gives_the_short_fix() -> None:
               factor=2, printed_constant=[2, 128])
     [line] = K.claim_lines([c], {})
     assert r", denominator $128 \to 64$ (the exact value is $2$ times the printed one)." in line
+
+
+def test_supported_statements_on_a_line_of_their_own_are_not_counted_again() -> None:
+    """A supported general statement that is a key finding of its own is not counted once more
+    in the closing line ("2 general statements are supported" after both were listed)."""
+    shown = claim("p:thm1.only_if", "supported", kind="necessity", location="Theorem 1")
+    lines = dict(K.findings(data(shown), {}))["p"]
+    assert any("{" + K.anchor("p:thm1.only_if") + "}" in ln for ln in lines)
+    assert not any("general statement" in ln for ln in lines), lines
