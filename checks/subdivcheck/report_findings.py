@@ -120,7 +120,7 @@ def claim_lines(claims: list[dict[str, Any]], certs: dict[str, dict]) -> list[st
         elif c["kind"] in CENTRAL_KINDS:
             lines.append(head + T.text(first_sentence(c["statement"])) + " " + reason(c))
         elif re.search(r"\biff\b|if and only if", c["statement"]):
-            lines.append(head + T.text(re.sub(r"\s*\([^()]*\)\.?$", "",
+            lines.append(head + T.text(re.sub(r"\s*\([^()]*\)\.?$", ".",  # a closing remark dropped
                                               first_sentence(c["statement"]))))
         elif c["verdict"] in ("refuted", "open"):
             groups.setdefault((c["verdict"], c["kind"], location_head(c).split(",")[0]), []).append(c)

@@ -190,3 +190,11 @@ def test_supported_statements_on_a_line_of_their_own_are_not_counted_again() -> 
     lines = dict(K.findings(data(shown), {}))["p"]
     assert any("{" + K.anchor("p:thm1.only_if") + "}" in ln for ln in lines)
     assert not any("general statement" in ln for ln in lines), lines
+
+
+def test_an_equivalence_keeps_its_full_stop_when_its_closing_remark_is_dropped() -> None:
+    c = claim("p:thm1", "confirmed", kind="reproduction", location="Section 3, Theorem 1",
+              statement="S reproduces cubics iff the conditions hold; checked for i >= 3 (alpha_2 explicit).")
+    lines = dict(K.findings(data(c), {}))["p"]
+    line = next(ln for ln in lines if "reproduces cubics" in ln)
+    assert line.endswith("3.") and "explicit" not in line, line
