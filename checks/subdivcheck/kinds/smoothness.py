@@ -573,8 +573,10 @@ def _approx(value: Algebraic | None, sign: int, name: str = "t") -> str:
     return f"{float((lo + hi) / 2):.8f} (root of {integer_text(value.poly, name, '**')})"
 
 
-def _cell_text(lo: Algebraic | None, hi: Algebraic | None, name: str = "t") -> str:
-    return f"({_approx(lo, -1, name)}, {_approx(hi, 1, name)})"
+def _cell_text(lo: Algebraic | None, hi: Algebraic | None, name: str = "t", closed: bool = False) -> str:
+    """An open cell, or ``closed`` at its finite ends (a refuted set: rho(T_w) >= 1 there too)."""
+    return (f"{'[' if closed and lo is not None else '('}{_approx(lo, -1, name)}, "
+            f"{_approx(hi, 1, name)}{']' if closed and hi is not None else ')'}")
 
 
 def refuted_union(cells: list[tuple[Algebraic | None, Algebraic | None]]) -> list[tuple[Algebraic | None, Algebraic | None]]:
@@ -607,7 +609,7 @@ def derived_text(facts: dict, parts: list[tuple[Fraction, Fraction]], name: str,
         return f"not C^{k} except at special values (sigma_a^{k + 1} does not divide m(z))"
     certified = holds_text(facts, parts, name) or "{}"
     cells = refuted_union([(lo, hi) for lo, hi, _, _ in facts["refuted"]])
-    refuted = " U ".join(_cell_text(lo, hi, name) for lo, hi in cells) or "{}"
+    refuted = " U ".join(_cell_text(lo, hi, name, closed=necessary) for lo, hi in cells) or "{}"
     if not necessary:
         return (f"C^{k} certified on {certified}; the level-{k} criterion fails on {refuted} "
                 f"(not a refutation: stable shifts are not known)")
