@@ -148,7 +148,7 @@ def ends_tex(cert: dict[str, Any] | None) -> str:
                for e in cert.get("perturbations") or []]
     closed += [rf"${candidate_end(e['b'], var, False).tex}$ by a fixed polytope norm, at most 1 there "
                rf"({count(e['vertices'], 'vertex')})" for e in cert.get("end_pieces") or []]
-    left = [rf"${candidate_end(e['b'], var, False).tex}$ undecided ({reason_tex(str(e['reason']))})"
+    left = [rf"${candidate_end(e['b'], var, False).tex}$ undecided ({T.text(str(e['reason']))})"
             for e in cert.get("open_ends") or []]
     return "; ".join(closed + left)
 
@@ -161,34 +161,6 @@ def count(items: list[Any], noun: str) -> str:
 
 # the prover's reasons write norms and signs in ASCII: "max_e ||T_e(b)||_1 = 3/2",
 # "||T_e(b)||_Q <= 1", "the eigenvalues +-1", "R^n"
-REASON_MATH = re.compile(r"(?P<max>max_(?P<sub>\w) )?\|\|(?P<arg>T_\w+\(\w\))\|\|_(?P<norm>\w)"
-                         r"(?: (?P<rel>=|<=) (?P<val>-?\d+(?:/\d+)?))?"
-                         r"|\+-(?P<pm>\d+)|\bR\^(?P<dim>[a-z])\b")
-
-
-def reason_tex(reason: str) -> str:
-    """A prover's reason for an undecided end as text-mode LaTeX: its norms, ``+-`` and
-    ``R^n`` set as math (\\max_e \\|T_e(b)\\|_1, \\pm 1, \\mathbf{R}^n), the prose through
-    :func:`report_tex.text`."""
-    out, last = [], 0
-
-    def prose(part: str) -> str:
-        return (" " if part[:1].isspace() else "") + T.text(part).strip() + (" " if part[-1:].isspace() else "")
-
-    for m in REASON_MATH.finditer(reason):
-        if m["pm"]:
-            tex = rf"\pm {m['pm']}"
-        elif m["dim"]:
-            tex = rf"\mathbf{{R}}^{{{m['dim']}}}"
-        else:
-            tex = (rf"\max_{{{m['sub']}}} " if m["max"] else "") + rf"\|{m['arg']}\|_{{{m['norm']}}}"
-            if m["rel"]:
-                tex += (" = " if m["rel"] == "=" else r" \le ") + T.frac(Fraction(m["val"]))
-        out += [prose(reason[last:m.start()]), rf"${tex}$"]
-        last = m.end()
-    return "".join(out + [prose(reason[last:])])
-
-
 def short_decimal(end: End, up: bool) -> str:
     """An end for a compact line: a small fraction or words as they are, a long fraction as a
     decimal rounded inwards (so the shown interval lies inside the exact one)."""

@@ -151,6 +151,29 @@ def _quadratic_side_is_clear(coeffs: list[Fraction], decimal: str) -> bool:
     return disc > 0 and disc / 4 > Fraction(100, 10 ** places) ** 2
 
 
+# The prover's norms and signs in prose: "max_e ||T_e(b)||_1 = 3/2", "||T_e(b)||_Q <= 1", "+-1", "R^n".
+NORM_PROSE = re.compile(r"(?P<max>max_(?P<sub>\w) )?\|\|(?P<arg>T_\w+\(\w\))\|\|_(?P<norm>\w)"
+                        r"(?: (?P<rel>=|<=) (?P<val>-?\d+(?:/\d+)?))?"
+                        r"|\+-(?P<pm>\d+)|\bR\^(?P<dim>[a-z])\b")
+
+
+def _norm_prose(s: str) -> tuple[int, int, str] | None:
+    """The first norm, ``+-`` sign or ``R^n`` of the prose: (start, end, math: ``\\max_e
+    \\|T_e(b)\\|_1 = \\frac{3}{2}``, ``\\pm 1``, ``\\mathbf{R}^n``), or None."""
+    m = NORM_PROSE.search(s)
+    if m is None:
+        return None
+    if m["pm"]:
+        tex_ = rf"\pm {m['pm']}"
+    elif m["dim"]:
+        tex_ = rf"\mathbf{{R}}^{{{m['dim']}}}"
+    else:
+        tex_ = (rf"\max_{{{m['sub']}}} " if m["max"] else "") + rf"\|{m['arg']}\|_{{{m['norm']}}}"
+        if m["rel"]:
+            tex_ += (" = " if m["rel"] == "=" else r" \le ") + frac(Fraction(m["val"]))
+    return m.start(), m.end(), tex_
+
+
 # A formula of the prose: numbers, one-letter names (with digits: A0, alpha2), Greek names,
 # the grammar's functions before "(", operators and brackets.
 FORMULA_TOKEN = re.compile(r"\d+(?![\d.])|(?:%s)\d*(?![A-Za-z])|(?:sqrt|root|binom)(?=\()"
@@ -203,12 +226,13 @@ def text(s: str) -> str:
     """Plain text as LaTeX: specials escaped, Greek names, formulas the grammar reads
     (``(1-z)^4 | S - 2``, ``32*theta**3 + 4*theta - 1``) and simple scripts (``x^2``,
     ``z^{j/2}``, ``m_(ai+l)``, ``A0`` as A_0), sums and ``ceil``, ``sqrt``, ``log_2`` set in
-    math; the checker's algebraic numbers as "the real root approx x of p"."""
+    math; the checker's algebraic numbers as "the real root approx x of p", the prover's norms
+    (``max_e ||T_e(b)||_1 = 3/2``), ``+-1`` and ``R^n`` in math too."""
     s = re.sub(r"(?<=\b[A-Za-z])'{1,3}(?=\()", lambda m: "\u2032" * len(m[0]), s)  # a''(1): primes
     s = s.replace(" -> ", " \u2192 ")
     s = re.sub(r"([)\]]) x ([(\[])|(?<=\d) x (?=\()", lambda m: f"{m[1] or ''} \u00d7 {m[2] or ''}",
                s)  # a box [a, b] x [c, d], a product 2 x (...)
-    root = _root_prose(s) or _prose_formula(s)
+    root = _root_prose(s) or _norm_prose(s) or _prose_formula(s)
     if root:
         start, end, tex_ = root
         return spaced(s[:start]) + rf"\({tex_}\)" + spaced(s[end:])
@@ -246,10 +270,11 @@ def text(s: str) -> str:
 
 
 def spaced(s: str) -> str:
-    """:func:`text` of a piece of a sentence, keeping a space at either end."""
+    """:func:`text` of a piece of a sentence, keeping a space at either end (one: the piece's own
+    are stripped before it is set, so that a formula inside it does not double them)."""
     if not s.strip():
         return " " if s else ""
-    return (" " if s[0].isspace() else "") + text(s) + (" " if s[-1].isspace() else "")
+    return (" " if s[0].isspace() else "") + text(s.strip()) + (" " if s[-1].isspace() else "")
 
 
 def _text(s: str) -> str:

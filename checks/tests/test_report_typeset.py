@@ -208,7 +208,7 @@ def test_window_orders_in_words() -> None:
 
 def test_formulas_of_the_prose_are_read_by_the_grammar_parser() -> None:
     assert T.text("equivalence with (1-z)^4 | S - 2 for i >= 3") == \
-        r"equivalence with \((1 - z)^{4} \mid S - 2\)  for \(i \ge 3\)"
+        r"equivalence with \((1 - z)^{4} \mid S - 2\) for \(i \ge 3\)"
     assert T.text("[A0 - 2 = 0, 3*A2 + A3 = 0]") == r"[\(A_{0} - 2 = 0\), \(3 A_{2} + A_{3} = 0\)]"
     assert T.text("of order N-k-1 here") == r"of order \(N - k - 1\) here"
     for glued in ("the level-1 difference", "see sec2.2.dyn_c1"):
@@ -316,14 +316,15 @@ def test_the_residues_of_refinement_rules_are_set_as_their_left_hand_sides() -> 
 
 def test_a_provers_reason_sets_its_norms_and_signs_in_math() -> None:
     """The reason an end is left undecided is the prover's ASCII ("max_e ||T_e(b)||_1 = 3/2",
-    "<= 1", "+-1", "R^n"); the exact-sets table sets each in math, never as code, and counts
+    "<= 1", "+-1", "R^n"); the prose typesetter (and so the exact-sets table) sets each in math,
+    never as code, and counts
     in the singular where there is one."""
     from subdivcheck import report_exact as E
 
-    tex = E.reason_tex("the vertices do not span R^n; fixed norms: max_e ||T_e(b)||_1 = 3/2, and no "
-                       "quadratic norm has every ||T_e(b)||_Q <= 1 (the eigenvalues +-1)")
-    assert r"$\mathbf{R}^{n}$" in tex and r"$\max_{e} \|T_e(b)\|_{1} = \frac{3}{2}$" in tex
-    assert r"$\|T_e(b)\|_{Q} \le 1$" in tex and r"$\pm 1$" in tex
+    tex = T.text("the vertices do not span R^n; fixed norms: max_e ||T_e(b)||_1 = 3/2, and no "
+                 "quadratic norm has every ||T_e(b)||_Q <= 1 (the eigenvalues +-1)")
+    assert r"\(\mathbf{R}^{n}\)" in tex and r"\(\max_{e} \|T_e(b)\|_{1} = \frac{3}{2}\)" in tex
+    assert r"\(\|T_e(b)\|_{Q} \le 1\)" in tex and r"\(\pm 1\)" in tex
     assert not re.search(r"max\\_|\\textbar|\+-|  ", tex), tex
     assert E.count([1], "vertex") == "1 vertex" and E.count([1, 2], "vertex") == "2 vertices"
     assert E.count([1, 2], "cell") == "2 cells"
